@@ -1,0 +1,171 @@
+//! Scalars, 2-vectors and 2x2 tensors, and the few transcendental functions
+//! the kernel uses, all routed through `libm` so that results are the same
+//! on every platform and from every language.
+//!
+//! Tensors follow the convention of the crate: `L[(p, q)] = dv_p / dx_q`.
+
+/// The floating-point type of the kernel.
+pub type Real = f64;
+/// A column 2-vector.
+pub type Vec2 = nalgebra::Vector2<Real>;
+/// A 2x2 tensor (row index first).
+pub type Mat2 = nalgebra::Matrix2<Real>;
+/// An integer periodic image shift: the image of particle `j` sits at
+/// `x_j + h * shift`.
+pub type Shift = [i32; 2];
+
+/// Square root (libm).
+#[inline(always)]
+pub fn sqrt(x: Real) -> Real {
+    libm::sqrt(x)
+}
+
+/// Sine (libm).
+#[inline(always)]
+pub fn sin(x: Real) -> Real {
+    libm::sin(x)
+}
+
+/// Cosine (libm).
+#[inline(always)]
+pub fn cos(x: Real) -> Real {
+    libm::cos(x)
+}
+
+/// Four-quadrant arctangent of `y / x` (libm).
+#[inline(always)]
+pub fn atan2(y: Real, x: Real) -> Real {
+    libm::atan2(y, x)
+}
+
+/// Largest integer not greater than `x` (libm).
+#[inline(always)]
+pub fn floor(x: Real) -> Real {
+    libm::floor(x)
+}
+
+/// Natural logarithm (libm).
+#[inline(always)]
+pub fn ln(x: Real) -> Real {
+    libm::log(x)
+}
+
+/// Exponential (libm).
+#[inline(always)]
+pub fn exp(x: Real) -> Real {
+    libm::exp(x)
+}
+
+/// `x` rotated by +90 degrees: `(-x.y, x.x)`.
+#[inline(always)]
+pub fn perp(x: Vec2) -> Vec2 {
+    Vec2::new(-x.y, x.x)
+}
+
+/// The scalar (z) cross product `a.x * b.y - a.y * b.x`.
+#[inline(always)]
+pub fn cross(a: Vec2, b: Vec2) -> Real {
+    a.x * b.y - a.y * b.x
+}
+
+/// Euclidean length of `x`, through libm.
+#[inline(always)]
+pub fn norm(x: Vec2) -> Real {
+    sqrt(x.x * x.x + x.y * x.y)
+}
+
+/// `h * shift` for an integer image shift.
+#[inline(always)]
+pub fn shift_vec(h: &Mat2, n: Shift) -> Vec2 {
+    Vec2::new(
+        h[(0, 0)] * n[0] as Real + h[(0, 1)] * n[1] as Real,
+        h[(1, 0)] * n[0] as Real + h[(1, 1)] * n[1] as Real,
+    )
+}
+
+/// Inverse of a 2x2 matrix, or `None` when its determinant is zero or not
+/// finite.
+#[inline]
+pub fn inverse(m: &Mat2) -> Option<Mat2> {
+    let d = m.determinant();
+    if d == 0.0 || !d.is_finite() {
+        return None;
+    }
+    Some(Mat2::new(m[(1, 1)] / d, -m[(0, 1)] / d, -m[(1, 0)] / d, m[(0, 0)] / d))
+}
+
+/// Symmetric part `(A + A^T) / 2`.
+#[inline]
+pub fn sym(a: &Mat2) -> Mat2 {
+    (a + a.transpose()) * 0.5
+}
+
+/// Skew part `(A - A^T) / 2`.
+#[inline]
+pub fn skew(a: &Mat2) -> Mat2 {
+    (a - a.transpose()) * 0.5
+}
+
+/// Frobenius norm `sqrt(A_jk A_jk)` (seed 001, eq. 2).
+#[inline]
+pub fn frobenius(a: &Mat2) -> Real {
+    sqrt(a.iter().map(|v| v * v).sum())
+}
+
+/// Outer product `a b^T`.
+#[inline]
+pub fn outer(a: Vec2, b: Vec2) -> Mat2 {
+    Mat2::new(a.x * b.x, a.x * b.y, a.y * b.x, a.y * b.y)
+}
+
+/// True when every component is finite.
+#[inline]
+pub fn finite2(v: Vec2) -> bool {
+    v.x.is_finite() && v.y.is_finite()
+}
+
+/// Largest and smallest singular values of a 2x2 matrix, in that order.
+pub fn singular_values(m: &Mat2) -> (Real, Real) {
+    // sigma^2 are the eigenvalues of m^T m: closed form for 2x2.
+    let a = m[(0, 0)];
+    let b = m[(0, 1)];
+    let c = m[(1, 0)];
+    let d = m[(1, 1)];
+    let s1 = a * a + b * b + c * c + d * d;
+    let det = (a * d - b * c).abs();
+    let disc = sqrt((s1 * s1 - 4.0 * det * det).max(0.0));
+    let big = sqrt(0.5 * (s1 + disc));
+    let small = if big > 0.0 { det / big } else { 0.0 };
+    (big, small)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverse_roundtrip() {
+        let m = Mat2::new(2.0, 0.3, -0.1, 1.5);
+        let inv = inverse(&m).unwrap();
+        let id = m * inv;
+        assert!((id - Mat2::identity()).norm() < 1e-15);
+        assert!(inverse(&Mat2::zeros()).is_none());
+    }
+
+    #[test]
+    fn singular_values_of_rotation_and_stretch() {
+        let (c, s) = (cos(0.7), sin(0.7));
+        let r = Mat2::new(c, -s, s, c);
+        let m = r * Mat2::new(3.0, 0.0, 0.0, 0.5);
+        let (a, b) = singular_values(&m);
+        assert!((a - 3.0).abs() < 1e-14 && (b - 0.5).abs() < 1e-14);
+    }
+
+    #[test]
+    fn sym_plus_skew_is_whole() {
+        let m = Mat2::new(1.0, 2.0, -3.0, 4.0);
+        assert_eq!(sym(&m) + skew(&m), m);
+        assert_eq!(perp(Vec2::new(1.0, 0.0)), Vec2::new(0.0, 1.0));
+        assert_eq!(cross(Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)), 1.0);
+    }
+}
