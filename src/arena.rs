@@ -27,6 +27,8 @@ unsafe impl Plain for u64 {}
 unsafe impl Plain for usize {}
 unsafe impl Plain for [i32; 2] {}
 unsafe impl Plain for [u32; 2] {}
+unsafe impl Plain for [f64; 2] {}
+unsafe impl Plain for crate::wall::Wall {}
 unsafe impl Plain for crate::geom::Vec2 {}
 unsafe impl Plain for crate::geom::Mat2 {}
 

@@ -21,8 +21,15 @@ extern crate alloc;
 extern crate std;
 
 pub mod arena;
+pub mod cell;
+pub mod contact;
+pub mod forces;
 pub mod geom;
+pub mod integrate;
+pub mod neighbor;
+pub mod scene;
 pub mod status;
+pub mod wall;
 
 pub use status::{Result, Status};
 

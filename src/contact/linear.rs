@@ -1,0 +1,109 @@
+//! The seeds' contact model: a linear normal spring with an optional
+//! dashpot and no tension, and (for the frictional law) an incremental
+//! linear tangential spring capped by a Coulomb slider (Cundall and Strack
+//! 1979).
+
+use super::{ContactForce, ContactKinematics, ContactLaw};
+use crate::geom::{sqrt, Real};
+
+/// Normal force of a linear spring-dashpot without tension:
+/// `fn = max(0, kn overlap - cn v_n)`, `cn = 2 zeta sqrt(m_eff kn)`.
+#[inline(always)]
+fn normal_force(kn: Real, zeta: Real, k: &ContactKinematics) -> Real {
+    let mut f = kn * k.overlap;
+    if zeta > 0.0 {
+        f -= 2.0 * zeta * sqrt(k.effective_mass * kn) * k.normal_velocity;
+    }
+    if f > 0.0 {
+        f
+    } else {
+        0.0
+    }
+}
+
+/// Frictionless disks: a linear normal spring and dashpot; no tangential
+/// force and no history.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frictionless {
+    /// Normal stiffness (force / length).
+    pub kn: Real,
+    /// Normal damping ratio (dimensionless, 0 for elastic contacts).
+    pub damping_ratio: Real,
+}
+
+impl ContactLaw for Frictionless {
+    const HISTORY: usize = 0;
+
+    #[inline(always)]
+    fn force(&self, k: &ContactKinematics, _: &mut [Real]) -> ContactForce {
+        ContactForce {
+            normal: normal_force(self.kn, self.damping_ratio, k),
+            tangential: 0.0,
+        }
+    }
+
+    fn stiffness(&self) -> (Real, Real) {
+        (self.kn, 0.0)
+    }
+
+    fn damping_ratio(&self) -> Real {
+        self.damping_ratio
+    }
+
+    fn elastic_energy(&self, overlap: Real, _: &[Real]) -> Real {
+        0.5 * self.kn * overlap * overlap
+    }
+}
+
+/// Linear normal spring and dashpot, incremental linear tangential spring
+/// with a Coulomb limit `|ft| <= mu fn` (the model of seeds 000-002 with no
+/// rolling resistance). History: the tangential force along `t` (one value).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearCoulomb {
+    /// Normal stiffness (force / length).
+    pub kn: Real,
+    /// Tangential stiffness (force / length).
+    pub kt: Real,
+    /// Friction coefficient (dimensionless).
+    pub mu: Real,
+    /// Normal damping ratio (dimensionless).
+    pub damping_ratio: Real,
+}
+
+impl ContactLaw for LinearCoulomb {
+    const HISTORY: usize = 1;
+
+    #[inline(always)]
+    fn force(&self, k: &ContactKinematics, hist: &mut [Real]) -> ContactForce {
+        let fnorm = normal_force(self.kn, self.damping_ratio, k);
+        let limit = self.mu * fnorm;
+        let mut ft = hist[0] - self.kt * k.tangential_velocity * k.dt;
+        if ft > limit {
+            ft = limit;
+        } else if ft < -limit {
+            ft = -limit;
+        }
+        hist[0] = ft;
+        ContactForce {
+            normal: fnorm,
+            tangential: ft,
+        }
+    }
+
+    fn stiffness(&self) -> (Real, Real) {
+        (self.kn, self.kt)
+    }
+
+    fn damping_ratio(&self) -> Real {
+        self.damping_ratio
+    }
+
+    fn elastic_energy(&self, overlap: Real, hist: &[Real]) -> Real {
+        let t = if self.kt > 0.0 {
+            0.5 * hist[0] * hist[0] / self.kt
+        } else {
+            0.0
+        };
+        0.5 * self.kn * overlap * overlap + t
+    }
+}

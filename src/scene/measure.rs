@@ -1,0 +1,106 @@
+//! Measurements of a scene's state: energies, momenta, stress.
+
+use super::Scene;
+use crate::geom::{cross, shift_vec, sqrt, Mat2, Real, Vec2};
+
+/// Linear and angular momentum of the fluctuating motion.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Momentum {
+    /// Total linear momentum `sum m v` (mass length / time).
+    pub linear: Vec2,
+    /// Total angular momentum about the origin, `sum m x cross v + I w`
+    /// (mass length^2 / time); meaningful in an open domain.
+    pub angular: Real,
+}
+
+impl<'a> Scene<'a> {
+    /// Kinetic energy `(translational, rotational)` of the committed state
+    /// (energy).
+    pub fn kinetic_energy(&self) -> (Real, Real) {
+        let mut t = 0.0;
+        let mut r = 0.0;
+        for k in 0..self.n {
+            let m = 1.0 / self.s.stat.inv_mass[k];
+            let i = 1.0 / self.s.stat.inv_inertia[k];
+            t += 0.5 * m * self.s.cur.v[k].norm_squared();
+            r += 0.5 * i * self.s.cur.omega[k] * self.s.cur.omega[k];
+        }
+        (t, r)
+    }
+
+    /// Elastic energy stored in the touching contacts (energy).
+    pub fn elastic_energy(&self) -> Real {
+        let hl = self.params.model.history_len();
+        let h = self.cell.h;
+        let mut e = 0.0;
+        let (pairs, shifts) = self.pairs();
+        for (p, (pair, n)) in pairs.iter().zip(shifts).enumerate() {
+            let (i, j) = (pair[0] as usize, pair[1] as usize);
+            let b = self.s.cur.x[j] + shift_vec(&h, *n) - self.s.cur.x[i];
+            let d = sqrt(b.norm_squared());
+            let delta = self.s.stat.radius[i] + self.s.stat.radius[j] - d;
+            if delta > 0.0 {
+                e += self
+                    .params
+                    .model
+                    .elastic_energy(delta, &self.s.vals.hist[p * hl..(p + 1) * hl]);
+            }
+        }
+        for (p, pair) in self.s.wpairs.pairs[..self.s.wpairs.len].iter().enumerate() {
+            let i = pair[0] as usize;
+            let w = &self.s.walls[pair[1] as usize];
+            let delta = self.s.stat.radius[i] - w.distance(self.s.cur.x[i]);
+            if delta > 0.0 {
+                e += self
+                    .params
+                    .model
+                    .elastic_energy(delta, &self.s.vals.wall_hist[p * hl..(p + 1) * hl]);
+            }
+        }
+        e
+    }
+
+    /// Total momentum of the committed state.
+    pub fn momentum(&self) -> Momentum {
+        let mut m = Momentum::default();
+        for k in 0..self.n {
+            let mass = 1.0 / self.s.stat.inv_mass[k];
+            let inertia = 1.0 / self.s.stat.inv_inertia[k];
+            let v = self.s.cur.v[k];
+            m.linear += v * mass;
+            m.angular += mass * cross(self.s.cur.x[k], v) + inertia * self.s.cur.omega[k];
+        }
+        m
+    }
+
+    /// Average stress from the disk-disk contacts of the last evaluation,
+    /// `sigma = -(1 / V) sum_c b_c (x) f_c` with `b_c` the branch vector from
+    /// `i` to the image of `j` and `f_c` the force on `j`, `V = det h *
+    /// thickness`; tension positive (force / length^2). With `kinetic`, the
+    /// term `-(1 / V) sum m v (x) v` of the fluctuating velocities is added.
+    pub fn stress(&self, kinetic: bool) -> Mat2 {
+        let h = self.cell.h;
+        let vol = h.determinant() * self.params.thickness;
+        let mut s = Mat2::zeros();
+        let (pairs, shifts) = self.pairs();
+        let forces = self.pair_forces();
+        for ((pair, n), f) in pairs.iter().zip(shifts).zip(forces) {
+            if f[0] == 0.0 && f[1] == 0.0 {
+                continue;
+            }
+            let (i, j) = (pair[0] as usize, pair[1] as usize);
+            let b = self.s.cur.x[j] + shift_vec(&h, *n) - self.s.cur.x[i];
+            let d = sqrt(b.norm_squared());
+            let nrm = b / d;
+            let fj = nrm * f[0] + Vec2::new(-nrm.y, nrm.x) * f[1];
+            s -= crate::geom::outer(b, fj);
+        }
+        if kinetic {
+            for k in 0..self.n {
+                let v = self.s.cur.v[k];
+                s -= crate::geom::outer(v, v) / self.s.stat.inv_mass[k];
+            }
+        }
+        s / vol
+    }
+}

@@ -1,0 +1,466 @@
+//! The transactional step: rebuild test, rebuild, drift, forces, kick,
+//! commit.
+
+use super::{Dynamic, Scene};
+use crate::cell::BinGrid;
+use crate::contact::ContactLaw;
+use crate::forces::{pair_forces, wall_forces, Bodies, ForceStats, Frame};
+use crate::geom::{inverse, norm, singular_values, Mat2, Real, Vec2};
+use crate::integrate::Damping;
+use crate::neighbor::{build_pairs, build_wall_pairs, find_pair, list_still_valid, sort_by_bin};
+use crate::scene::ContactModel;
+use crate::status::{Result, Status};
+
+/// What one committed step measured.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepStats {
+    /// Touching disk-disk contacts.
+    pub contacts: usize,
+    /// Touching disk-wall contacts.
+    pub wall_contacts: usize,
+    /// Mean contact force magnitude over touching contacts (force).
+    pub mean_contact_force: Real,
+    /// Mean magnitude of the undamped resultant force (contacts and gravity)
+    /// over particles (force).
+    pub mean_unbalanced_force: Real,
+    /// `mean_unbalanced_force / mean_contact_force`, the usual equilibrium
+    /// criterion (0 when there is no force at all).
+    pub unbalanced_ratio: Real,
+    /// Translational kinetic energy of the fluctuating velocities (energy).
+    pub kinetic_translational: Real,
+    /// Rotational kinetic energy (energy).
+    pub kinetic_rotational: Real,
+    /// Largest overlap relative to the smaller radius.
+    pub max_overlap_ratio: Real,
+    /// True when the pair list was rebuilt in this step.
+    pub rebuilt: bool,
+}
+
+impl<'a> Scene<'a> {
+    /// Advances the scene by `dt` (time). On any error the committed state is
+    /// unchanged. The first step after a change of particles, walls or
+    /// parameters first evaluates the forces of the current state.
+    pub fn step(&mut self, dt: Real) -> Result<StepStats> {
+        if !dt.is_finite() {
+            return Err(Status::NonFiniteInput);
+        }
+        if dt <= 0.0 {
+            return Err(Status::InvalidArgument);
+        }
+        if !self.forces_valid {
+            self.transact(0.0)?;
+        }
+        self.transact(dt)
+    }
+
+    /// Evaluates the forces of the current state without moving anything
+    /// (a step of zero length).
+    pub fn compute_forces(&mut self) -> Result<StepStats> {
+        self.transact(0.0)
+    }
+
+    fn transact(&mut self, dt: Real) -> Result<StepStats> {
+        let p = self.params;
+        let co = p.integrator.coefficients();
+        let c_pre = co.pre;
+        let c_new = co.new;
+        let m = Mat2::identity() + self.cell.l * dt;
+        let h_new = m * self.cell.h;
+        if !h_new.iter().all(|v| v.is_finite()) || h_new.determinant() <= 0.0 {
+            return Err(Status::DegenerateCell);
+        }
+        let nw = self.n_walls;
+        let mut vw_max: Real = 0.0;
+        for w in 0..nw {
+            let mut wall = self.s.walls[w];
+            vw_max = vw_max.max(norm(wall.velocity));
+            wall.point += wall.velocity * dt;
+            self.s.walls_nxt[w] = wall;
+        }
+        // Rebuild test on predicted bounds (see `list_still_valid`).
+        let rebuild = if !self.list_valid {
+            true
+        } else {
+            let (m_norm, _) = singular_values(&m);
+            let vd = self.v_max + c_pre * dt * self.a_max;
+            let delta = m_norm * self.delta_max + dt * vd;
+            let h_ref_inv = inverse(&self.h_ref).ok_or(Status::DegenerateCell)?;
+            !list_still_valid(
+                &(h_new * h_ref_inv),
+                self.r_max,
+                p.skin,
+                delta,
+                self.wall_shift + dt * vw_max,
+            )
+        };
+        let hl = p.model.history_len();
+        if rebuild {
+            self.rebuild_into_next()?;
+        } else {
+            let np = self.s.list.len * hl;
+            self.s.vals_nxt.hist[..np].copy_from_slice(&self.s.vals.hist[..np]);
+            let nwp = self.s.wpairs.len * hl;
+            self.s.vals_nxt.wall_hist[..nwp].copy_from_slice(&self.s.vals.wall_hist[..nwp]);
+        }
+        let h_ref = if rebuild { self.cell.h } else { self.h_ref };
+        let f_ref = h_new * inverse(&h_ref).ok_or(Status::DegenerateCell)?;
+
+        // Drift: x' = o + M (x - o) + dt v_d, velocities to the force-evaluation value.
+        let n = self.n;
+        let origin = self.cell.origin;
+        let s = &mut self.s;
+        let (stat, x_src, x_ref): (&super::Static, &[Vec2], &[Vec2]) = if rebuild {
+            (&s.stat_nxt, &s.stat_nxt.x_ref[..n], &s.stat_nxt.x_ref[..n])
+        } else {
+            (&s.stat, &s.cur.x[..n], &s.stat.x_ref[..n])
+        };
+        let perm: Option<&[u32]> = if rebuild {
+            Some(&s.scratch.perm[..n])
+        } else {
+            None
+        };
+        let mut delta_max: Real = 0.0;
+        let mut check: Real = 0.0;
+        // The old accelerations are kept when an integrator needs them later.
+        let eval_weight = if p.model.damping_ratio() > 0.0 || p.damping != Damping::NONE {
+            co.eval
+        } else {
+            0.0
+        };
+        let keep_acc = eval_weight != 0.0 || co.kick != 0.0;
+        {
+            let src: &Dynamic = &s.cur;
+            let dst: &mut Dynamic = &mut s.nxt;
+            let acc = &mut s.scratch.acc;
+            let acc_w = &mut s.scratch.acc_w;
+            for k in 0..n {
+                let o = match perm {
+                    Some(pm) => pm[k] as usize,
+                    None => k,
+                };
+                let a = src.f[o] * stat.inv_mass[k];
+                let alpha = src.torque[o] * stat.inv_inertia[k];
+                let vd = src.v[o] + a * (c_pre * dt);
+                let wd = src.omega[o] + alpha * (c_pre * dt);
+                let x = origin + m * (x_src[k] - origin) + vd * dt;
+                dst.x[k] = x;
+                dst.v[k] = vd;
+                dst.theta[k] = src.theta[o] + wd * dt;
+                dst.omega[k] = wd;
+                if keep_acc {
+                    acc[k] = a * dt;
+                    acc_w[k] = alpha * dt;
+                }
+                dst.f[k] = Vec2::zeros();
+                dst.torque[k] = 0.0;
+                let dx = x - (origin + f_ref * (x_ref[k] - origin));
+                let d2 = dx.x * dx.x + dx.y * dx.y;
+                if d2 > delta_max {
+                    delta_max = d2;
+                }
+                check += x.x + x.y + dst.v[k].x + dst.v[k].y + dst.omega[k];
+            }
+        }
+        let delta_max = crate::geom::sqrt(delta_max);
+        if !check.is_finite() {
+            return Err(Status::NonFiniteState);
+        }
+
+        // Forces at the new positions.
+        let frame = Frame {
+            h: h_new,
+            l: self.cell.l,
+            dt,
+            max_overlap_fraction: p.max_overlap_fraction,
+            eval_weight,
+        };
+        let (pairs, shifts, np) = if rebuild {
+            (&s.list_nxt.pairs, &s.list_nxt.shifts, s.list_nxt.len)
+        } else {
+            (&s.list.pairs, &s.list.shifts, s.list.len)
+        };
+        let wpairs = if rebuild {
+            &s.wpairs_nxt.pairs[..s.wpairs_nxt.len]
+        } else {
+            &s.wpairs.pairs[..s.wpairs.len]
+        };
+        let dst = &mut s.nxt;
+        let bodies = Bodies {
+            x: &dst.x[..n],
+            v: &dst.v[..n],
+            v_eval: if eval_weight != 0.0 {
+                &s.scratch.acc[..n]
+            } else {
+                &[]
+            },
+            omega: &dst.omega[..n],
+            radius: &stat.radius[..n],
+            inv_mass: &stat.inv_mass[..n],
+        };
+        let vals = &mut s.vals_nxt;
+        vals.wall_total[..nw].fill(Vec2::zeros());
+        let f_tmp = (&mut dst.f[..n], &mut dst.torque[..n]);
+        let (fs, ws) = match p.model {
+            ContactModel::Frictionless(law) => run_laws(
+                &law,
+                &bodies,
+                &frame,
+                (&pairs[..np], &shifts[..np]),
+                wpairs,
+                &s.walls_nxt[..nw],
+                vals,
+                hl,
+                f_tmp.0,
+                f_tmp.1,
+            )?,
+            ContactModel::LinearCoulomb(law) => run_laws(
+                &law,
+                &bodies,
+                &frame,
+                (&pairs[..np], &shifts[..np]),
+                wpairs,
+                &s.walls_nxt[..nw],
+                vals,
+                hl,
+                f_tmp.0,
+                f_tmp.1,
+            )?,
+        };
+        // The bodies view borrowed dst immutably for positions; the force
+        // arrays are disjoint fields, so the borrow checker sees them apart.
+
+        // Kick, gravity, damping, statistics.
+        let mut st = StepStats {
+            contacts: fs.contacts,
+            wall_contacts: ws.contacts,
+            rebuilt: rebuild,
+            max_overlap_ratio: fs.max_overlap_ratio.max(ws.max_overlap_ratio),
+            ..StepStats::default()
+        };
+        let dst = &mut s.nxt;
+        let g = p.gravity;
+        let damp = p.damping;
+        let mut unbalanced = 0.0;
+        let (mut v_max, mut a_max): (Real, Real) = (0.0, 0.0);
+        let mut ke_t = 0.0;
+        let mut ke_r = 0.0;
+        let mut check: Real = 0.0;
+        for k in 0..n {
+            let im = stat.inv_mass[k];
+            let ii = stat.inv_inertia[k];
+            let mass = 1.0 / im;
+            let inertia = 1.0 / ii;
+            let f = dst.f[k] + g * mass;
+            unbalanced += crate::geom::sqrt(f.x * f.x + f.y * f.y + 0.0);
+            let mut vd = dst.v[k];
+            let mut wd = dst.omega[k];
+            let (mut ve, mut we) = (vd, wd);
+            if keep_acc {
+                let (a, aw) = (s.scratch.acc[k], s.scratch.acc_w[k]);
+                ve += a * co.eval;
+                we += aw * co.eval;
+                vd += a * co.kick;
+                wd += aw * co.kick;
+            }
+            let fd = Vec2::new(damp.apply(f.x, ve.x, mass), damp.apply(f.y, ve.y, mass));
+            let td = damp.apply(dst.torque[k], we, inertia);
+            dst.f[k] = fd;
+            dst.torque[k] = td;
+            let v = vd + fd * (c_new * dt * im);
+            let w = wd + td * (c_new * dt * ii);
+            dst.v[k] = v;
+            dst.omega[k] = w;
+            let v2 = v.x * v.x + v.y * v.y;
+            ke_t += 0.5 * mass * v2;
+            ke_r += 0.5 * inertia * w * w;
+            v_max = v_max.max(v2);
+            a_max = a_max.max((fd.x * fd.x + fd.y * fd.y) * im * im);
+            check += v.x + v.y + w + fd.x + fd.y + td;
+        }
+        if !check.is_finite() {
+            return Err(Status::NonFiniteState);
+        }
+        let nc = fs.contacts + ws.contacts;
+        st.mean_contact_force = if nc > 0 {
+            (fs.force_sum + ws.force_sum) / nc as Real
+        } else {
+            0.0
+        };
+        st.mean_unbalanced_force = if n > 0 { unbalanced / n as Real } else { 0.0 };
+        st.unbalanced_ratio = if st.mean_contact_force > 0.0 {
+            st.mean_unbalanced_force / st.mean_contact_force
+        } else if st.mean_unbalanced_force > 0.0 {
+            Real::INFINITY
+        } else {
+            0.0
+        };
+        st.kinetic_translational = ke_t;
+        st.kinetic_rotational = ke_r;
+
+        // Commit.
+        let mut wall_shift: Real = 0.0;
+        if rebuild {
+            for w in 0..nw {
+                self.s.wall_ref[w] = self.s.walls[w].point;
+            }
+        }
+        for w in 0..nw {
+            wall_shift = wall_shift.max(norm(self.s.walls_nxt[w].point - self.s.wall_ref[w]));
+        }
+        let s = &mut self.s;
+        core::mem::swap(&mut s.cur, &mut s.nxt);
+        core::mem::swap(&mut s.vals, &mut s.vals_nxt);
+        core::mem::swap(&mut s.walls, &mut s.walls_nxt);
+        if rebuild {
+            core::mem::swap(&mut s.stat, &mut s.stat_nxt);
+            core::mem::swap(&mut s.list, &mut s.list_nxt);
+            core::mem::swap(&mut s.wpairs, &mut s.wpairs_nxt);
+            self.h_ref = h_ref;
+        }
+        self.cell.h = h_new;
+        self.time += dt;
+        if dt > 0.0 {
+            self.steps += 1;
+        }
+        self.delta_max = delta_max;
+        self.v_max = crate::geom::sqrt(v_max);
+        self.a_max = crate::geom::sqrt(a_max);
+        self.wall_shift = wall_shift;
+        self.forces_valid = true;
+        self.list_valid = true;
+        self.last = st;
+        Ok(st)
+    }
+
+    /// Wraps, re-orders and lists the committed state into the next
+    /// buffers: `stat_nxt` (with `x_ref` = wrapped positions in the new
+    /// order), `list_nxt`, `wpairs_nxt` and the transferred histories in
+    /// `vals_nxt`. `scratch.perm[new] = old`.
+    fn rebuild_into_next(&mut self) -> Result<()> {
+        let n = self.n;
+        let cell = self.cell;
+        let skin = self.params.skin;
+        let hl = self.params.model.history_len();
+        let model = self.params.model;
+        let h_inv = inverse(&cell.h).ok_or(Status::DegenerateCell)?;
+        let grid = BinGrid::new(&cell, 2.0 * self.r_max + skin, self.caps.bins)?;
+        let s = &mut self.s;
+        // Wrapped positions in the old order, in nxt.x as scratch.
+        for k in 0..n {
+            s.nxt.x[k] = cell.wrap(&h_inv, s.cur.x[k]).0;
+        }
+        sort_by_bin(
+            &grid,
+            &s.nxt.x[..n],
+            &mut s.scratch.bin[..n],
+            &mut s.scratch.counts[..grid.len() + 1],
+            &mut s.scratch.perm[..n],
+        );
+        let perm = &s.scratch.perm[..n];
+        let inv = &mut s.scratch.bin[..n];
+        for (k, &o) in perm.iter().enumerate() {
+            let o = o as usize;
+            inv[o] = k as u32;
+            s.stat_nxt.x_ref[k] = s.nxt.x[o];
+            s.stat_nxt.radius[k] = s.stat.radius[o];
+            s.stat_nxt.inv_mass[k] = s.stat.inv_mass[o];
+            s.stat_nxt.inv_inertia[k] = s.stat.inv_inertia[o];
+            s.stat_nxt.id[k] = s.stat.id[o];
+        }
+        let np = build_pairs(
+            &grid,
+            &cell.h,
+            &s.stat_nxt.x_ref[..n],
+            &s.stat_nxt.radius[..n],
+            skin,
+            &s.scratch.counts[..grid.len() + 1],
+            s.list_nxt.pairs,
+            s.list_nxt.shifts,
+        )?;
+        let nwp = build_wall_pairs(
+            &s.walls[..self.n_walls],
+            &s.stat_nxt.x_ref[..n],
+            &s.stat_nxt.radius[..n],
+            skin,
+            s.wpairs_nxt.pairs,
+        )?;
+        s.list_nxt.len = np;
+        s.wpairs_nxt.len = nwp;
+        if hl > 0 {
+            let new_pairs = &s.list_nxt.pairs[..np];
+            s.vals_nxt.hist[..np * hl].fill(0.0);
+            for (q, pair) in s.list.pairs[..s.list.len].iter().enumerate() {
+                let old = &s.vals.hist[q * hl..(q + 1) * hl];
+                if old.iter().all(|v| *v == 0.0) {
+                    continue;
+                }
+                let (mut a, mut b) = (inv[pair[0] as usize], inv[pair[1] as usize]);
+                let flip = a > b;
+                if flip {
+                    core::mem::swap(&mut a, &mut b);
+                }
+                if let Some(t) = find_pair(new_pairs, a, b) {
+                    let dst = &mut s.vals_nxt.hist[t * hl..(t + 1) * hl];
+                    dst.copy_from_slice(old);
+                    if flip {
+                        model.flip_history(dst);
+                    }
+                }
+            }
+            let new_w = &s.wpairs_nxt.pairs[..nwp];
+            s.vals_nxt.wall_hist[..nwp * hl].fill(0.0);
+            for (q, pair) in s.wpairs.pairs[..s.wpairs.len].iter().enumerate() {
+                let old = &s.vals.wall_hist[q * hl..(q + 1) * hl];
+                if old.iter().all(|v| *v == 0.0) {
+                    continue;
+                }
+                let key = [inv[pair[0] as usize], pair[1]];
+                if let Ok(t) = new_w.binary_search(&key) {
+                    s.vals_nxt.wall_hist[t * hl..(t + 1) * hl].copy_from_slice(old);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_laws<L: ContactLaw>(
+    law: &L,
+    bodies: &Bodies,
+    frame: &Frame,
+    list: (&[[u32; 2]], &[crate::geom::Shift]),
+    wpairs: &[[u32; 2]],
+    walls: &[crate::wall::Wall],
+    vals: &mut super::PairValues,
+    hl: usize,
+    force: &mut [Vec2],
+    torque: &mut [Real],
+) -> Result<(ForceStats, ForceStats)> {
+    let np = list.0.len();
+    let fs = pair_forces(
+        law,
+        bodies,
+        frame,
+        list.0,
+        list.1,
+        &mut vals.hist[..np * hl],
+        &mut vals.force[..np],
+        force,
+        torque,
+    )?;
+    let nwp = wpairs.len();
+    let ws = wall_forces(
+        law,
+        bodies,
+        frame,
+        walls,
+        wpairs,
+        &mut vals.wall_hist[..nwp * hl],
+        &mut vals.wall_force[..nwp],
+        force,
+        torque,
+        &mut vals.wall_total[..walls.len()],
+    )?;
+    Ok((fs, ws))
+}
