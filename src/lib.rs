@@ -13,6 +13,11 @@
 //! positive for stress and strain; a velocity gradient has
 //! `L[(p, q)] = dv_p / dx_q`.
 #![no_std]
+#![warn(
+    clippy::std_instead_of_core,
+    clippy::alloc_instead_of_core,
+    clippy::std_instead_of_alloc
+)]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 #[cfg(feature = "alloc")]
