@@ -34,6 +34,7 @@ pub mod integrate;
 pub mod neighbor;
 pub mod scene;
 pub mod status;
+pub mod timestep;
 pub mod wall;
 
 pub use status::{Result, Status};

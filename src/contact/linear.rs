@@ -58,6 +58,12 @@ impl ContactLaw for Frictionless {
 /// Linear normal spring and dashpot, incremental linear tangential spring
 /// with a Coulomb limit `|ft| <= mu fn` (the model of seeds 000-002 with no
 /// rolling resistance). History: the tangential force along `t` (one value).
+///
+/// The increment is `ft -= kt dut` with `dut` the relative tangential
+/// displacement of the contact points over the step; in the step a contact
+/// forms, `dut` counts only the part of the step since the touch (estimated
+/// as `overlap / approach speed`), which keeps the tangential response
+/// second order in `dt`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinearCoulomb {
     /// Normal stiffness (force / length).
@@ -77,7 +83,18 @@ impl ContactLaw for LinearCoulomb {
     fn force(&self, k: &ContactKinematics, hist: &mut [Real]) -> ContactForce {
         let fnorm = normal_force(self.kn, self.damping_ratio, k);
         let limit = self.mu * fnorm;
-        let mut ft = hist[0] - self.kt * k.tangential_velocity * k.dt;
+        let mut du = k.tangential_velocity * k.dt;
+        if hist[0] == 0.0 {
+            // A new contact touched part-way through the step: count only
+            // the tangential motion since the touch, `overlap / v_approach`
+            // ago. Without this the first increment is a full step's and the
+            // tangential phase is off by up to `w_t dt` (first order).
+            let approach = -k.normal_velocity * k.dt;
+            if approach > k.overlap {
+                du *= k.overlap / approach;
+            }
+        }
+        let mut ft = hist[0] - self.kt * du;
         if ft > limit {
             ft = limit;
         } else if ft < -limit {

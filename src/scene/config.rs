@@ -145,6 +145,11 @@ impl StepParams {
         }
     }
 
+    /// The contact model.
+    pub fn model_ref(&self) -> &ContactModel {
+        &self.model
+    }
+
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         self.model.validate()?;

@@ -2,6 +2,9 @@
 
 use super::Scene;
 use crate::geom::{cross, shift_vec, sqrt, Mat2, Real, Vec2};
+use crate::timestep::{
+    gershgorin_critical_step, gershgorin_omega_squared, pair_critical_step, DEFAULT_DT_FRACTION,
+};
 
 /// Linear and angular momentum of the fluctuating motion.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -102,5 +105,79 @@ impl<'a> Scene<'a> {
             }
         }
         s / vol
+    }
+}
+
+impl<'a> Scene<'a> {
+    /// The pair critical time step of the scene: [`pair_critical_step`] for
+    /// the two smallest masses (one smallest mass against a wall when the
+    /// scene has a single disk), with the model's stiffnesses and damping
+    /// (time). Infinite for an empty scene.
+    pub fn critical_time_step(&self) -> Real {
+        let (kn, kt) = self.params.model.stiffness();
+        let zeta = self.params.model.damping_ratio();
+        let (mut m1, mut m2) = (Real::INFINITY, Real::INFINITY);
+        for &im in &self.s.stat.inv_mass[..self.n] {
+            let m = 1.0 / im;
+            if m < m1 {
+                m2 = m1;
+                m1 = m;
+            } else if m < m2 {
+                m2 = m;
+            }
+        }
+        if m1.is_infinite() {
+            return Real::INFINITY;
+        }
+        pair_critical_step(kn, kt, zeta, m1, m2)
+    }
+
+    /// The step a scene uses by default: [`DEFAULT_DT_FRACTION`] of
+    /// [`Scene::critical_time_step`] (time).
+    pub fn default_time_step(&self) -> Real {
+        DEFAULT_DT_FRACTION * self.critical_time_step()
+    }
+
+    /// The Gershgorin critical step over the touching contacts of the last
+    /// evaluation, a rigorous lower bound on the stability limit of the
+    /// current packing (see [`crate::timestep`]). `rows` is scratch of at
+    /// least `3 * len()` values.
+    pub fn packing_critical_step(&self, rows: &mut [Real]) -> Real {
+        let (kn, kt) = self.params.model.stiffness();
+        let h = self.cell.h;
+        let x = &self.s.cur.x;
+        let r = &self.s.stat.radius;
+        let (pairs, shifts) = self.pairs();
+        let forces = self.pair_forces();
+        let disk = pairs
+            .iter()
+            .zip(shifts)
+            .zip(forces)
+            .filter_map(|((p, s), f)| {
+                let (i, j) = (p[0] as usize, p[1] as usize);
+                let b = x[j] + shift_vec(&h, *s) - x[i];
+                let d = sqrt(b.norm_squared());
+                let delta = r[i] + r[j] - d;
+                (delta > 0.0 || f[0] != 0.0)
+                    .then(|| (i, Some(j), b / d, r[i] - 0.5 * delta, r[j] - 0.5 * delta))
+            });
+        let walls = &self.s.walls[..self.n_walls];
+        let wall = self.s.wpairs.pairs[..self.s.wpairs.len]
+            .iter()
+            .filter_map(|p| {
+                let i = p[0] as usize;
+                let w = &walls[p[1] as usize];
+                let delta = r[i] - w.distance(x[i]);
+                (delta > 0.0).then(|| (i, None, -w.normal, r[i] - 0.5 * delta, 0.0))
+            });
+        let w2 = gershgorin_omega_squared(
+            kn,
+            kt,
+            disk.chain(wall),
+            &self.s.stat.inv_mass[..self.n],
+            &self.s.stat.inv_inertia[..self.n],
+            &mut rows[..3 * self.n],
+        );
+        gershgorin_critical_step(w2, self.params.model.damping_ratio())
     }
 }

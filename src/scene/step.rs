@@ -38,8 +38,13 @@ pub struct StepStats {
 
 impl<'a> Scene<'a> {
     /// Advances the scene by `dt` (time). On any error the committed state is
-    /// unchanged. The first step after a change of particles, walls or
-    /// parameters first evaluates the forces of the current state.
+    /// unchanged.
+    ///
+    /// The first step after a change of particles, walls, motion or
+    /// parameters first evaluates the forces of the current state
+    /// ([`Scene::compute_forces`]); that evaluation is a transaction of its
+    /// own (it moves nothing, but may re-order particles) and stays
+    /// committed if the step itself then fails.
     pub fn step(&mut self, dt: Real) -> Result<StepStats> {
         if !dt.is_finite() {
             return Err(Status::NonFiniteInput);
