@@ -28,6 +28,8 @@ extern crate std;
 pub mod arena;
 pub mod cell;
 pub mod contact;
+#[cfg(feature = "capi")]
+pub mod ffi;
 pub mod forces;
 pub mod geom;
 pub mod integrate;

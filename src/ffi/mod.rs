@@ -1,0 +1,116 @@
+//! The C ABI (feature `capi`). Every function returns a [`Status`] code
+//! (`DEM2D_STATUS_OK` = 0 on success) and writes results through
+//! out-pointers only on success. No panic crosses the boundary: with `std`
+//! every body runs under `catch_unwind` and a panic becomes
+//! `DEM2D_STATUS_PANIC`; the shipped C library is also built with
+//! `panic = "abort"`.
+//!
+//! Thread safety: functions that take a `dem2d_scene*` must not be called on
+//! the same scene from two threads at once; distinct scenes and the
+//! stateless functions are safe to call concurrently (there is no global
+//! state).
+#![allow(non_camel_case_types)]
+
+mod boundary;
+mod scene;
+
+pub use scene::*;
+
+use crate::status::Status;
+
+/// Major version of the library, as in `Cargo.toml`.
+pub const DEM2D_VERSION_MAJOR: u32 = 0;
+/// Minor version of the library, as in `Cargo.toml`.
+pub const DEM2D_VERSION_MINOR: u32 = 1;
+/// Patch version of the library, as in `Cargo.toml`.
+pub const DEM2D_VERSION_PATCH: u32 = 0;
+
+/// Writes the library's version.
+///
+/// Ownership: the three pointers are borrowed for the call only; none may
+/// be NULL (`DEM2D_STATUS_NULL_POINTER`). Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_version(
+    major: *mut u32,
+    minor: *mut u32,
+    patch: *mut u32,
+) -> Status {
+    boundary::guard(|| {
+        let (a, b, c) = crate::VERSION;
+        // SAFETY: checked non-null; the caller lends writable u32s.
+        unsafe {
+            *boundary::out(major)? = a;
+            *boundary::out(minor)? = b;
+            *boundary::out(patch)? = c;
+        }
+        Ok(())
+    })
+}
+
+/// A static, NUL-terminated description of a status code; unknown codes
+/// give "unknown status". The string is owned by the library and valid
+/// forever: do not free it. Thread-safe.
+#[no_mangle]
+pub extern "C" fn dem2d_status_str(status: i32) -> *const core::ffi::c_char {
+    macro_rules! cstr {
+        ($($s:ident => $t:expr),* $(,)?) => {
+            match Status::from_raw(status) {
+                $(Some(Status::$s) => concat!($t, "\0").as_ptr(),)*
+                None => "unknown status\0".as_ptr(),
+            }
+        };
+    }
+    let p = cstr!(
+        Ok => "ok",
+        NullPointer => "null pointer",
+        InvalidArgument => "invalid argument",
+        LengthMismatch => "length mismatch or empty input",
+        IndexOutOfRange => "index out of range",
+        NonFiniteInput => "non-finite input value",
+        NonPositiveValue => "value must be positive",
+        CapacityExceeded => "capacity exceeded (state unchanged)",
+        BufferTooSmall => "buffer too small",
+        NonFiniteState => "step produced a non-finite value (state restored)",
+        OverlapTooLarge => "overlap too large: unstable step (state restored)",
+        CellTooSmall => "periodic cell too small for the interaction range",
+        DegenerateCell => "degenerate cell matrix",
+        DuplicateContact => "duplicate contact",
+        SelfContact => "contact of a particle with itself",
+        NonPlanarGraph => "branch vectors cross: graph not planar",
+        EmptyGraph => "no load-bearing network",
+        ZeroAreaCell => "void cell with zero or negative area",
+        MisalignedBuffer => "buffer not aligned to 8 bytes",
+        InvalidHandle => "invalid, freed or uninitialised handle",
+        Panic => "internal panic caught at the C boundary",
+        Unsupported => "not supported by this build",
+        NotConverged => "step cap reached before the criterion was met",
+    );
+    p as *const core::ffi::c_char
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn status_strings_match_rust_names() {
+        for s in Status::ALL {
+            let p = dem2d_status_str(s as i32);
+            // SAFETY: static NUL-terminated strings.
+            let c = unsafe { core::ffi::CStr::from_ptr(p) };
+            assert_eq!(c.to_str().unwrap(), s.as_str());
+        }
+    }
+
+    #[test]
+    fn version_constants_match_cargo() {
+        assert_eq!(
+            (
+                DEM2D_VERSION_MAJOR,
+                DEM2D_VERSION_MINOR,
+                DEM2D_VERSION_PATCH
+            ),
+            crate::VERSION
+        );
+    }
+}

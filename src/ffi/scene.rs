@@ -1,0 +1,406 @@
+//! The `dem2d_scene` handle: a standalone simulation owned by the library.
+
+#[cfg(feature = "alloc")]
+use super::boundary::input;
+use super::boundary::{guard, out, slice_mut};
+use crate::cell::Cell;
+use crate::contact::{Frictionless, LinearCoulomb};
+use crate::geom::{Mat2, Vec2};
+use crate::integrate::{Damping, Integrator};
+use crate::scene::{Capacities, ContactModel, Disk, Scene, StepParams, StepStats};
+use crate::status::{Result, Status};
+
+/// Everything a scene is created with. Fill it with
+/// `dem2d_scene_config_default` and change what differs.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct dem2d_scene_config {
+    /// Largest number of particles (> 0).
+    pub max_particles: usize,
+    /// Largest number of listed pairs; 0 picks `6 * max_particles + 64`.
+    pub max_pairs: usize,
+    /// Cell matrix, row-major `{h11, h12, h21, h22}`; its columns are the
+    /// cell vectors (length). For an open domain, the box used for binning.
+    pub cell: [f64; 4],
+    /// Lower-left corner of the cell (length).
+    pub origin: [f64; 2],
+    /// 1 for a periodic cell, 0 for an open box.
+    pub periodic: i32,
+    /// Normal stiffness (force / length, > 0).
+    pub kn: f64,
+    /// Tangential stiffness (force / length, >= 0); with `mu = 0` the
+    /// frictionless law is used and no tangential history is stored.
+    pub kt: f64,
+    /// Friction coefficient (>= 0).
+    pub mu: f64,
+    /// Normal damping ratio in `[0, 1)`.
+    pub damping_ratio: f64,
+    /// 0 velocity Verlet, 1 symplectic Euler, 2 forward Euler.
+    pub integrator: i32,
+    /// Local (PFC) damping coefficient in `[0, 1)`.
+    pub local_damping: f64,
+    /// Global viscous damping rate (1 / time, >= 0).
+    pub viscous_damping: f64,
+    /// Gravity (length / time^2).
+    pub gravity: [f64; 2],
+    /// Verlet skin (length, >= 0).
+    pub skin: f64,
+    /// Disk thickness (length, > 0).
+    pub thickness: f64,
+}
+
+/// What one step measured (see the Rust `StepStats`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct dem2d_step_stats {
+    /// Touching disk-disk contacts.
+    pub contacts: usize,
+    /// Touching disk-wall contacts.
+    pub wall_contacts: usize,
+    /// Mean contact force magnitude (force).
+    pub mean_contact_force: f64,
+    /// Mean undamped resultant force per particle (force).
+    pub mean_unbalanced_force: f64,
+    /// Their ratio, the equilibrium criterion.
+    pub unbalanced_ratio: f64,
+    /// Translational kinetic energy (energy).
+    pub kinetic_translational: f64,
+    /// Rotational kinetic energy (energy).
+    pub kinetic_rotational: f64,
+    /// Largest overlap over the smaller radius.
+    pub max_overlap_ratio: f64,
+    /// 1 when the pair list was rebuilt.
+    pub rebuilt: i32,
+}
+
+impl From<StepStats> for dem2d_step_stats {
+    fn from(s: StepStats) -> Self {
+        dem2d_step_stats {
+            contacts: s.contacts,
+            wall_contacts: s.wall_contacts,
+            mean_contact_force: s.mean_contact_force,
+            mean_unbalanced_force: s.mean_unbalanced_force,
+            unbalanced_ratio: s.unbalanced_ratio,
+            kinetic_translational: s.kinetic_translational,
+            kinetic_rotational: s.kinetic_rotational,
+            max_overlap_ratio: s.max_overlap_ratio,
+            rebuilt: s.rebuilt as i32,
+        }
+    }
+}
+
+const MAGIC: u64 = 0x6465_6d32_645f_7363; // "dem2d_sc"
+
+/// An opaque simulation handle. Create with `dem2d_scene_new`, free with
+/// `dem2d_scene_free`.
+pub struct dem2d_scene {
+    magic: u64,
+    scene: Scene<'static>,
+}
+
+impl dem2d_scene_config {
+    fn to_rust(self) -> Result<(Capacities, StepParams, Cell)> {
+        if self.max_particles == 0 {
+            return Err(Status::InvalidArgument);
+        }
+        let mut caps = Capacities::for_particles(self.max_particles);
+        if self.max_pairs > 0 {
+            caps.pairs = self.max_pairs;
+        }
+        let model = if self.mu > 0.0 || self.mu.is_nan() {
+            ContactModel::LinearCoulomb(LinearCoulomb {
+                kn: self.kn,
+                kt: self.kt,
+                mu: self.mu,
+                damping_ratio: self.damping_ratio,
+            })
+        } else {
+            ContactModel::Frictionless(Frictionless {
+                kn: self.kn,
+                damping_ratio: self.damping_ratio,
+            })
+        };
+        let mut p = StepParams::new(model);
+        p.integrator = Integrator::from_raw(self.integrator)?;
+        p.damping = Damping {
+            local: self.local_damping,
+            viscous: self.viscous_damping,
+        };
+        p.gravity = Vec2::new(self.gravity[0], self.gravity[1]);
+        p.skin = self.skin;
+        p.thickness = self.thickness;
+        p.validate()?;
+        let c = self.cell;
+        let cell = Cell {
+            h: Mat2::new(c[0], c[1], c[2], c[3]),
+            origin: Vec2::new(self.origin[0], self.origin[1]),
+            l: Mat2::zeros(),
+            periodic: match self.periodic {
+                0 => false,
+                1 => true,
+                _ => return Err(Status::InvalidArgument),
+            },
+        };
+        cell.validate()?;
+        Ok((caps, p, cell))
+    }
+}
+
+/// Fills `config` with defaults: the seeds' contact model (kn = kt = 1e6,
+/// mu = 0.5, no damping), velocity Verlet, a periodic unit cell, skin 0,
+/// thickness 1, `max_particles = 0` (which the caller must set).
+///
+/// Ownership: `config` is borrowed for the call. NULL gives
+/// `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_config_default(config: *mut dem2d_scene_config) -> Status {
+    guard(|| {
+        // SAFETY: checked non-null by `out`.
+        let c = unsafe { out(config)? };
+        *c = dem2d_scene_config {
+            max_particles: 0,
+            max_pairs: 0,
+            cell: [1.0, 0.0, 0.0, 1.0],
+            origin: [0.0, 0.0],
+            periodic: 1,
+            kn: 1.0e6,
+            kt: 1.0e6,
+            mu: 0.5,
+            damping_ratio: 0.0,
+            integrator: 0,
+            local_damping: 0.0,
+            viscous_damping: 0.0,
+            gravity: [0.0, 0.0],
+            skin: 0.0,
+            thickness: 1.0,
+        };
+        Ok(())
+    })
+}
+
+/// Creates a scene; all its storage is allocated here, once.
+///
+/// Ownership: `config` is borrowed for the call; on success `*scene`
+/// receives a handle the caller owns and must release with
+/// `dem2d_scene_free`. On error `*scene` is not written. NULL pointers give
+/// `DEM2D_STATUS_NULL_POINTER`; invalid fields their own codes.
+/// Thread-safe.
+#[cfg(feature = "alloc")]
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_new(
+    config: *const dem2d_scene_config,
+    scene: *mut *mut dem2d_scene,
+) -> Status {
+    guard(|| {
+        // SAFETY: checked non-null.
+        let cfg = unsafe { *input(config)? };
+        // SAFETY: checked non-null.
+        let dst = unsafe { out(scene)? };
+        let (caps, p, cell) = cfg.to_rust()?;
+        let s = Scene::new(caps, p, cell)?;
+        let b = alloc::boxed::Box::new(dem2d_scene {
+            magic: MAGIC,
+            scene: s,
+        });
+        *dst = alloc::boxed::Box::into_raw(b);
+        Ok(())
+    })
+}
+
+/// Frees a scene created by `dem2d_scene_new`. NULL is accepted and does
+/// nothing. The handle must not be used afterwards (a use of a freed handle
+/// is detected only while its memory has not been reused:
+/// `DEM2D_STATUS_INVALID_HANDLE`).
+#[cfg(feature = "alloc")]
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_free(scene: *mut dem2d_scene) -> Status {
+    guard(|| {
+        if scene.is_null() {
+            return Ok(());
+        }
+        // SAFETY: non-null handle from `dem2d_scene_new` per the contract.
+        unsafe {
+            if (*scene).magic != MAGIC {
+                return Err(Status::InvalidHandle);
+            }
+            (*scene).magic = 0;
+            drop(alloc::boxed::Box::from_raw(scene));
+        }
+        Ok(())
+    })
+}
+
+/// A live handle, or `InvalidHandle` / `NullPointer`.
+unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
+    // SAFETY: per the callers' contracts, a non-null `s` points to a handle.
+    let h = unsafe { s.as_mut().ok_or(Status::NullPointer)? };
+    if h.magic != MAGIC {
+        return Err(Status::InvalidHandle);
+    }
+    Ok(&mut h.scene)
+}
+
+/// Adds a disk at rest at `(x, y)` with `radius` and `density`; `*id`
+/// receives its identifier (0, 1, 2, ... in insertion order; `id` may be
+/// NULL). Non-finite values: `DEM2D_STATUS_NON_FINITE_INPUT`; radius or
+/// density <= 0: `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
+/// `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
+/// one scene.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_add_disk(
+    scene: *mut dem2d_scene,
+    x: f64,
+    y: f64,
+    radius: f64,
+    density: f64,
+    id: *mut u32,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract.
+        let s = unsafe { handle(scene)? };
+        let k = s.add_disk(&Disk::at_rest(Vec2::new(x, y), radius, density))?;
+        if !id.is_null() {
+            // SAFETY: non-null, borrowed for the call.
+            unsafe { *id = k };
+        }
+        Ok(())
+    })
+}
+
+/// Number of particles, into `*len`. Not thread-safe on one scene.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_len(scene: *mut dem2d_scene, len: *mut usize) -> Status {
+    guard(|| {
+        // SAFETY: handle and out-pointer contracts.
+        unsafe {
+            let s = handle(scene)?;
+            *out(len)? = s.len();
+        }
+        Ok(())
+    })
+}
+
+/// Sets the velocity `(vx, vy)` and spin `omega` of particle `id`.
+/// Unknown id: `DEM2D_STATUS_INDEX_OUT_OF_RANGE`.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_set_motion(
+    scene: *mut dem2d_scene,
+    id: u32,
+    vx: f64,
+    vy: f64,
+    omega: f64,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract.
+        let s = unsafe { handle(scene)? };
+        let k = s
+            .ids()
+            .iter()
+            .position(|&i| i == id)
+            .ok_or(Status::IndexOutOfRange)?;
+        s.set_motion(k, Vec2::new(vx, vy), omega)
+    })
+}
+
+/// Advances the scene by `dt`; `stats` (may be NULL) receives what the step
+/// measured. On error nothing is written and the scene is as before the
+/// step (see the Rust `Scene::step`). Not thread-safe on one scene.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_step(
+    scene: *mut dem2d_scene,
+    dt: f64,
+    stats: *mut dem2d_step_stats,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract.
+        let s = unsafe { handle(scene)? };
+        let st = s.step(dt)?;
+        if !stats.is_null() {
+            // SAFETY: non-null, borrowed for the call.
+            unsafe { *stats = st.into() };
+        }
+        Ok(())
+    })
+}
+
+/// The pair critical time step of the scene (two smallest masses), into
+/// `*dt`.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_critical_time_step(
+    scene: *mut dem2d_scene,
+    dt: *mut f64,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle and out-pointer contracts.
+        unsafe {
+            let s = handle(scene)?;
+            *out(dt)? = s.critical_time_step();
+        }
+        Ok(())
+    })
+}
+
+/// Copies positions into `xy` as `x0, y0, x1, y1, ...` in id order.
+/// `len` must be exactly `2 * n` (`DEM2D_STATUS_LENGTH_MISMATCH`
+/// otherwise; nothing written). `xy` is borrowed for the call.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_get_positions(
+    scene: *mut dem2d_scene,
+    xy: *mut f64,
+    len: usize,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract.
+        let s = unsafe { handle(scene)? };
+        // SAFETY: caller lends `len` doubles.
+        let dst = unsafe { slice_mut(xy, len)? };
+        copy_by_id(s.ids(), s.positions(), dst)
+    })
+}
+
+/// Copies fluctuating velocities into `v` as `vx0, vy0, ...` in id order;
+/// `len` must be `2 * n`.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_get_velocities(
+    scene: *mut dem2d_scene,
+    v: *mut f64,
+    len: usize,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract.
+        let s = unsafe { handle(scene)? };
+        // SAFETY: caller lends `len` doubles.
+        let dst = unsafe { slice_mut(v, len)? };
+        copy_by_id(s.ids(), s.velocities(), dst)
+    })
+}
+
+/// The average contact stress (tension positive), row-major into
+/// `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_stress(
+    scene: *mut dem2d_scene,
+    kinetic: i32,
+    sigma: *mut f64,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract; caller lends 4 doubles.
+        let s = unsafe { handle(scene)? };
+        let dst = unsafe { slice_mut(sigma, 4)? };
+        let m = s.stress(kinetic != 0);
+        dst.copy_from_slice(&[m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]]);
+        Ok(())
+    })
+}
+
+fn copy_by_id(ids: &[u32], v: &[Vec2], dst: &mut [f64]) -> Result<()> {
+    if dst.len() != 2 * v.len() {
+        return Err(Status::LengthMismatch);
+    }
+    for (id, p) in ids.iter().zip(v) {
+        let k = *id as usize;
+        dst[2 * k] = p.x;
+        dst[2 * k + 1] = p.y;
+    }
+    Ok(())
+}
