@@ -22,7 +22,9 @@ extern crate std;
 
 pub mod arena;
 pub mod geom;
+pub mod graph;
 pub mod status;
+pub mod voidcell;
 
 pub use status::{Result, Status};
 
