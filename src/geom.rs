@@ -91,7 +91,12 @@ pub fn inverse(m: &Mat2) -> Option<Mat2> {
     if d == 0.0 || !d.is_finite() {
         return None;
     }
-    Some(Mat2::new(m[(1, 1)] / d, -m[(0, 1)] / d, -m[(1, 0)] / d, m[(0, 0)] / d))
+    Some(Mat2::new(
+        m[(1, 1)] / d,
+        -m[(0, 1)] / d,
+        -m[(1, 0)] / d,
+        m[(0, 0)] / d,
+    ))
 }
 
 /// Symmetric part `(A + A^T) / 2`.
