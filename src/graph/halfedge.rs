@@ -109,7 +109,13 @@ pub(crate) fn build<'a>(
             // Two particles on the same spot: no embedding.
             return Err(Status::NonPlanarGraph);
         }
-        w.angle[he as usize] = atan2(b.y, b.x);
+        // atan2 in (-pi, pi]: -pi (from y = -0.0) is the same ray as pi.
+        let a = atan2(b.y, b.x);
+        w.angle[he as usize] = if a == -core::f64::consts::PI {
+            core::f64::consts::PI
+        } else {
+            a
+        };
     }
     let angle = &*w.angle;
     for v in 0..n_p {
