@@ -7,8 +7,8 @@
 //! sum to zero winds around the torus and means the graph is not an
 //! embedding of the assembly.
 
-use super::halfedge::{ends, HalfEdges};
-use super::{face_capacity, Assembly, Domain, GraphReport, ParticleGraph, NONE};
+use super::halfedge::HalfEdges;
+use super::{ends, face_capacity, Assembly, Domain, GraphReport, ParticleGraph, NONE};
 use crate::arena::Arena;
 use crate::geom::{cross, shift_vec, Real, Shift, Vec2};
 use crate::status::{Result, Status};

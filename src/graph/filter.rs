@@ -2,7 +2,7 @@
 //! load, peel particles with fewer than two contacts (repeatedly), keep the
 //! largest connected component.
 
-use super::{Assembly, Domain, GraphReport, MAX_SHIFT, NONE};
+use super::{ends, Assembly, Domain, GraphReport, MAX_SHIFT, NONE};
 use crate::arena::Arena;
 use crate::geom::{finite2, Real, Shift};
 use crate::status::{Result, Status};
@@ -131,20 +131,6 @@ pub(crate) fn validate(asm: &Assembly, threshold: Real, order: &mut [u32]) -> Re
     Ok(())
 }
 
-/// Other end of adjacency entry `a` (half-edge id into `bearing`) and the
-/// image step along it.
-#[inline]
-fn across(asm: &Assembly, bearing: &[u32], a: u32) -> (usize, usize, Shift) {
-    let c = bearing[(a >> 1) as usize] as usize;
-    let n = asm.shift(c);
-    let [i, j] = asm.pairs[c];
-    if a & 1 == 0 {
-        (i as usize, j as usize, n)
-    } else {
-        (j as usize, i as usize, [-n[0], -n[1]])
-    }
-}
-
 /// Runs the filter; fills `report` (all but `cells`).
 pub(crate) fn filter<'a>(
     asm: &Assembly,
@@ -209,7 +195,7 @@ pub(crate) fn filter<'a>(
                 continue;
             }
             w.edge_alive[e] = 0;
-            let (_, other, _) = across(asm, bearing, a);
+            let (_, other, _) = ends(asm, bearing, a);
             if other == v {
                 continue;
             }
@@ -253,7 +239,7 @@ pub(crate) fn filter<'a>(
                 }
                 halves += 1;
                 // Entry `a` sits in the list of its origin: `from == v`.
-                let (from, to, n) = across(asm, bearing, a);
+                let (from, to, n) = ends(asm, bearing, a);
                 debug_assert_eq!(from, v);
                 if w.comp[to] == NONE {
                     w.comp[to] = cid;
@@ -288,7 +274,7 @@ pub(crate) fn filter<'a>(
         if w.edge_alive[e] == 0 {
             continue;
         }
-        let (i, j, n) = across(asm, bearing, 2 * e as u32);
+        let (i, j, n) = ends(asm, bearing, 2 * e as u32);
         if w.comp[i] != best.0 {
             continue;
         }

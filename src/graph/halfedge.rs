@@ -3,9 +3,9 @@
 //! their branch vectors.
 
 use super::filter::Kept;
-use super::Assembly;
+use super::{ends, Assembly};
 use crate::arena::Arena;
-use crate::geom::{atan2, shift_vec, Mat2, Real, Shift, Vec2};
+use crate::geom::{atan2, shift_vec, Mat2, Real, Vec2};
 use crate::status::{Result, Status};
 
 /// Arrays of the rotation system.
@@ -40,19 +40,6 @@ pub(crate) struct HalfEdges<'a> {
     rot: &'a [u32],
     /// Position of each half-edge in its origin's rotation.
     slot: &'a [u32],
-}
-
-/// Origin, head and image step of half-edge `he` of kept edges `edges`.
-#[inline]
-pub(crate) fn ends(asm: &Assembly, edges: &[u32], he: u32) -> (usize, usize, Shift) {
-    let c = edges[(he >> 1) as usize] as usize;
-    let [i, j] = asm.pairs[c];
-    let n = asm.shift(c);
-    if he & 1 == 0 {
-        (i as usize, j as usize, n)
-    } else {
-        (j as usize, i as usize, [-n[0], -n[1]])
-    }
 }
 
 /// Branch vector of half-edge `he`: `x_head + h n - x_origin`.

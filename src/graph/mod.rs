@@ -165,27 +165,11 @@ impl<'a> ParticleGraph<'a> {
         self.edge_contact[(he >> 1) as usize] as usize
     }
 
-    /// Origin particle of half-edge `he`.
+    /// Origin particle, head particle and image step (origin to head) of
+    /// half-edge `he`.
     #[inline]
-    pub fn origin(&self, he: u32) -> u32 {
-        self.assembly.pairs[self.halfedge_contact(he)][(he & 1) as usize]
-    }
-
-    /// Head particle of half-edge `he`.
-    #[inline]
-    pub fn head(&self, he: u32) -> u32 {
-        self.assembly.pairs[self.halfedge_contact(he)][(1 - (he & 1)) as usize]
-    }
-
-    /// Image shift from the origin of `he` to its head.
-    #[inline]
-    pub fn step(&self, he: u32) -> Shift {
-        let n = self.assembly.shift(self.halfedge_contact(he));
-        if he & 1 == 0 {
-            n
-        } else {
-            [-n[0], -n[1]]
-        }
+    pub fn halfedge_ends(&self, he: u32) -> (usize, usize, Shift) {
+        ends(&self.assembly, self.edge_contact, he)
     }
 
     /// Position of face entry `k` relative to its face's first corner
@@ -197,6 +181,22 @@ impl<'a> ParticleGraph<'a> {
         let h = self.assembly.domain.cell();
         x[self.face_nodes[k] as usize] - x[self.face_nodes[k0] as usize]
             + shift_vec(&h, self.face_shifts[k])
+    }
+}
+
+/// Origin, head and image step of half-edge `he` over the edge list
+/// `edges` (input contact index per edge): `he & 1 == 0` runs from
+/// `pairs[c][0]` to `pairs[c][1]` with shift `n`, `he & 1 == 1` back with
+/// `-n`.
+#[inline]
+pub(crate) fn ends(asm: &Assembly, edges: &[u32], he: u32) -> (usize, usize, Shift) {
+    let c = edges[(he >> 1) as usize] as usize;
+    let [i, j] = asm.pairs[c];
+    let n = asm.shift(c);
+    if he & 1 == 0 {
+        (i as usize, j as usize, n)
+    } else {
+        (j as usize, i as usize, [-n[0], -n[1]])
     }
 }
 
