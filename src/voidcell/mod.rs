@@ -6,7 +6,7 @@
 //! views into that workspace. Nothing is allocated.
 //!
 //! Conventions:
-//! - Cells are the bounded faces of the [`graph`](crate::graph), walked
+//! - Cells are the bounded faces of the [`graph`](crate::graph::build), walked
 //!   counter-clockwise. The **valence** of a cell is the number of
 //!   half-edges on its boundary walk: a bridge or dangling edge inside a
 //!   cell is walked twice (once each way) and counts twice, and a particle
