@@ -160,6 +160,11 @@ extern "C" {
 //
 // Ownership: the three pointers are borrowed for the call only; none may
 // be NULL (`DEM2D_STATUS_NULL_POINTER`). Thread-safe.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_version(uint32_t *major, uint32_t *minor, uint32_t *patch);
 
 // A static, NUL-terminated description of a status code; unknown codes
@@ -173,6 +178,11 @@ const char *dem2d_status_str(int32_t status);
 //
 // Ownership: `config` is borrowed for the call. NULL gives
 // `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_config_default(struct dem2d_scene_config *config);
 
 // Creates a scene; all its storage is allocated here, once.
@@ -182,12 +192,22 @@ dem2d_status dem2d_scene_config_default(struct dem2d_scene_config *config);
 // `dem2d_scene_free`. On error `*scene` is not written. NULL pointers give
 // `DEM2D_STATUS_NULL_POINTER`; invalid fields their own codes.
 // Thread-safe.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_new(const struct dem2d_scene_config *config, struct dem2d_scene **scene);
 
 // Frees a scene created by `dem2d_scene_new`. NULL is accepted and does
 // nothing. The handle must not be used afterwards (a use of a freed handle
 // is detected only while its memory has not been reused:
 // `DEM2D_STATUS_INVALID_HANDLE`).
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_free(struct dem2d_scene *scene);
 
 // Adds a disk at rest at `(x, y)` with `radius` and `density`; `*id`
@@ -196,6 +216,11 @@ dem2d_status dem2d_scene_free(struct dem2d_scene *scene);
 // density <= 0: `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
 // `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
 // one scene.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_add_disk(struct dem2d_scene *scene,
                                   double x,
                                   double y,
@@ -204,10 +229,20 @@ dem2d_status dem2d_scene_add_disk(struct dem2d_scene *scene,
                                   uint32_t *id);
 
 // Number of particles, into `*len`. Not thread-safe on one scene.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_len(struct dem2d_scene *scene, size_t *len);
 
 // Sets the velocity `(vx, vy)` and spin `omega` of particle `id`.
 // Unknown id: `DEM2D_STATUS_INDEX_OUT_OF_RANGE`.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
                                     uint32_t id,
                                     double vx,
@@ -217,23 +252,48 @@ dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
 // Advances the scene by `dt`; `stats` (may be NULL) receives what the step
 // measured. On error nothing is written and the scene is as before the
 // step (see the Rust `Scene::step`). Not thread-safe on one scene.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_step(struct dem2d_scene *scene, double dt, struct dem2d_step_stats *stats);
 
 // The pair critical time step of the scene (two smallest masses), into
 // `*dt`.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_critical_time_step(struct dem2d_scene *scene, double *dt);
 
 // Copies positions into `xy` as `x0, y0, x1, y1, ...` in id order.
 // `len` must be exactly `2 * n` (`DEM2D_STATUS_LENGTH_MISMATCH`
 // otherwise; nothing written). `xy` is borrowed for the call.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, size_t len);
 
 // Copies fluctuating velocities into `v` as `vx0, vy0, ...` in id order;
 // `len` must be `2 * n`.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, size_t len);
 
 // The average contact stress (tension positive), row-major into
 // `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new`.
 dem2d_status dem2d_scene_stress(struct dem2d_scene *scene, int32_t kinetic, double *sigma);
 
 #ifdef __cplusplus

@@ -32,11 +32,13 @@ pub mod contact;
 pub mod ffi;
 pub mod forces;
 pub mod geom;
+pub mod graph;
 pub mod integrate;
 pub mod neighbor;
 pub mod scene;
 pub mod status;
 pub mod timestep;
+pub mod voidcell;
 pub mod wall;
 
 pub use status::{Result, Status};

@@ -6,6 +6,7 @@ use crate::status::{Result, Status};
 /// [`Status::Panic`] instead of unwinding into C.
 pub(crate) fn guard<F: FnOnce() -> Result<()>>(f: F) -> Status {
     #[cfg(feature = "std")]
+    #[allow(clippy::std_instead_of_core)]
     {
         match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
             Ok(Ok(())) => Status::Ok,

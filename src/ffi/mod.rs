@@ -29,6 +29,11 @@ pub const DEM2D_VERSION_PATCH: u32 = 0;
 ///
 /// Ownership: the three pointers are borrowed for the call only; none may
 /// be NULL (`DEM2D_STATUS_NULL_POINTER`). Thread-safe.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_version(
     major: *mut u32,

@@ -152,6 +152,11 @@ impl dem2d_scene_config {
 ///
 /// Ownership: `config` is borrowed for the call. NULL gives
 /// `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_config_default(config: *mut dem2d_scene_config) -> Status {
     guard(|| {
@@ -185,6 +190,11 @@ pub unsafe extern "C" fn dem2d_scene_config_default(config: *mut dem2d_scene_con
 /// `dem2d_scene_free`. On error `*scene` is not written. NULL pointers give
 /// `DEM2D_STATUS_NULL_POINTER`; invalid fields their own codes.
 /// Thread-safe.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[cfg(feature = "alloc")]
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_new(
@@ -211,6 +221,11 @@ pub unsafe extern "C" fn dem2d_scene_new(
 /// nothing. The handle must not be used afterwards (a use of a freed handle
 /// is detected only while its memory has not been reused:
 /// `DEM2D_STATUS_INVALID_HANDLE`).
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[cfg(feature = "alloc")]
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_free(scene: *mut dem2d_scene) -> Status {
@@ -246,6 +261,11 @@ unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
 /// density <= 0: `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
 /// `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
 /// one scene.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_add_disk(
     scene: *mut dem2d_scene,
@@ -268,6 +288,11 @@ pub unsafe extern "C" fn dem2d_scene_add_disk(
 }
 
 /// Number of particles, into `*len`. Not thread-safe on one scene.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_len(scene: *mut dem2d_scene, len: *mut usize) -> Status {
     guard(|| {
@@ -282,6 +307,11 @@ pub unsafe extern "C" fn dem2d_scene_len(scene: *mut dem2d_scene, len: *mut usiz
 
 /// Sets the velocity `(vx, vy)` and spin `omega` of particle `id`.
 /// Unknown id: `DEM2D_STATUS_INDEX_OUT_OF_RANGE`.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_set_motion(
     scene: *mut dem2d_scene,
@@ -305,6 +335,11 @@ pub unsafe extern "C" fn dem2d_scene_set_motion(
 /// Advances the scene by `dt`; `stats` (may be NULL) receives what the step
 /// measured. On error nothing is written and the scene is as before the
 /// step (see the Rust `Scene::step`). Not thread-safe on one scene.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_step(
     scene: *mut dem2d_scene,
@@ -325,6 +360,11 @@ pub unsafe extern "C" fn dem2d_scene_step(
 
 /// The pair critical time step of the scene (two smallest masses), into
 /// `*dt`.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_critical_time_step(
     scene: *mut dem2d_scene,
@@ -343,6 +383,11 @@ pub unsafe extern "C" fn dem2d_scene_critical_time_step(
 /// Copies positions into `xy` as `x0, y0, x1, y1, ...` in id order.
 /// `len` must be exactly `2 * n` (`DEM2D_STATUS_LENGTH_MISMATCH`
 /// otherwise; nothing written). `xy` is borrowed for the call.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_positions(
     scene: *mut dem2d_scene,
@@ -360,6 +405,11 @@ pub unsafe extern "C" fn dem2d_scene_get_positions(
 
 /// Copies fluctuating velocities into `v` as `vx0, vy0, ...` in id order;
 /// `len` must be `2 * n`.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_velocities(
     scene: *mut dem2d_scene,
@@ -377,6 +427,11 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 
 /// The average contact stress (tension positive), row-major into
 /// `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_stress(
     scene: *mut dem2d_scene,
