@@ -19,7 +19,15 @@ fn staticlib() -> &'static Path {
         let status = Command::new(env!("CARGO"))
             .current_dir(root())
             .env("CARGO_TARGET_DIR", &target)
-            .args(["rustc", "--release", "--lib", "--features", "capi", "--crate-type", "staticlib"])
+            .args([
+                "rustc",
+                "--release",
+                "--lib",
+                "--features",
+                "capi",
+                "--crate-type",
+                "staticlib",
+            ])
             .status()
             .expect("cargo rustc");
         assert!(status.success(), "building the static library failed");
@@ -29,7 +37,11 @@ fn staticlib() -> &'static Path {
 
 fn sanitize() -> Vec<&'static str> {
     if std::env::var_os("DEM2D_SANITIZE").is_some() {
-        vec!["-fsanitize=address,undefined", "-fno-omit-frame-pointer", "-g"]
+        vec![
+            "-fsanitize=address,undefined",
+            "-fno-omit-frame-pointer",
+            "-g",
+        ]
     } else {
         vec![]
     }
@@ -55,7 +67,11 @@ fn compile(src: &str, cxx: bool) -> PathBuf {
         .arg(lib)
         .args(["-lpthread", "-ldl", "-lm"]);
     let o = cmd.output().expect("compiler");
-    assert!(o.status.success(), "compiling {src} failed:\n{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "compiling {src} failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     exe
 }
 
@@ -74,18 +90,36 @@ fn run(exe: &Path) -> String {
 #[test]
 fn two_disks_in_c_matches_rust_bit_for_bit() {
     let out = run(&compile("two_disks.c", false));
-    let line = out.lines().find(|l| l.starts_with("positions")).expect("positions line");
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("positions"))
+        .expect("positions line");
     // The same scene through the Rust API.
     use dem2d::cell::Cell;
     use dem2d::contact::Frictionless;
     use dem2d::geom::Vec2;
     use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
-    let mut p = StepParams::new(ContactModel::Frictionless(Frictionless { kn: 1.0e5, damping_ratio: 0.0 }));
+    let mut p = StepParams::new(ContactModel::Frictionless(Frictionless {
+        kn: 1.0e5,
+        damping_ratio: 0.0,
+    }));
     p.skin = 0.05;
-    let mut sc = Scene::new(Capacities::for_particles(2), p, Cell::periodic_rect(20.0, 20.0)).unwrap();
-    sc.add_disk(&Disk { v: Vec2::new(0.1, 0.0), ..Disk::at_rest(Vec2::new(9.475, 10.0), 0.5, 1.0) }).unwrap();
-    sc.add_disk(&Disk { v: Vec2::new(-0.1, 0.0), ..Disk::at_rest(Vec2::new(10.525, 10.0), 0.5, 1.0) })
-        .unwrap();
+    let mut sc = Scene::new(
+        Capacities::for_particles(2),
+        p,
+        Cell::periodic_rect(20.0, 20.0),
+    )
+    .unwrap();
+    sc.add_disk(&Disk {
+        v: Vec2::new(0.1, 0.0),
+        ..Disk::at_rest(Vec2::new(9.475, 10.0), 0.5, 1.0)
+    })
+    .unwrap();
+    sc.add_disk(&Disk {
+        v: Vec2::new(-0.1, 0.0),
+        ..Disk::at_rest(Vec2::new(10.525, 10.0), 0.5, 1.0)
+    })
+    .unwrap();
     let pi = core::f64::consts::PI;
     let m = pi * 0.25;
     let dt = pi * (0.5 * m / 1.0e5_f64).sqrt() / 50.0;
@@ -103,7 +137,11 @@ fn two_disks_in_c_matches_rust_bit_for_bit() {
         xy[2 * *id as usize] = x.x;
         xy[2 * *id as usize + 1] = x.y;
     }
-    let c_vals: Vec<f64> = line.split_whitespace().skip(1).map(parse_hex_float).collect();
+    let c_vals: Vec<f64> = line
+        .split_whitespace()
+        .skip(1)
+        .map(parse_hex_float)
+        .collect();
     assert_eq!(c_vals.len(), 4);
     for (c, r) in c_vals.iter().zip(xy) {
         assert_eq!(c.to_bits(), r.to_bits(), "C {c} vs Rust {r}");

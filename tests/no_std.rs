@@ -11,5 +11,9 @@ fn nostd_staticlib_builds() {
         .args(["build", "--quiet"])
         .output()
         .unwrap();
-    assert!(o.status.success(), "no_std build failed:\n{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "no_std build failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
