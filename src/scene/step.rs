@@ -205,31 +205,26 @@ impl<'a> Scene<'a> {
         let vals = &mut s.vals_nxt;
         vals.wall_total[..nw].fill(Vec2::zeros());
         let f_tmp = (&mut dst.f[..n], &mut dst.torque[..n]);
+        // One generic call, instantiated once per contact law.
+        macro_rules! with_law {
+            ($law:expr) => {
+                run_laws(
+                    $law,
+                    &bodies,
+                    &frame,
+                    (&pairs[..np], &shifts[..np]),
+                    wpairs,
+                    &s.walls_nxt[..nw],
+                    vals,
+                    hl,
+                    f_tmp.0,
+                    f_tmp.1,
+                )?
+            };
+        }
         let (fs, ws) = match p.model {
-            ContactModel::Frictionless(law) => run_laws(
-                &law,
-                &bodies,
-                &frame,
-                (&pairs[..np], &shifts[..np]),
-                wpairs,
-                &s.walls_nxt[..nw],
-                vals,
-                hl,
-                f_tmp.0,
-                f_tmp.1,
-            )?,
-            ContactModel::LinearCoulomb(law) => run_laws(
-                &law,
-                &bodies,
-                &frame,
-                (&pairs[..np], &shifts[..np]),
-                wpairs,
-                &s.walls_nxt[..nw],
-                vals,
-                hl,
-                f_tmp.0,
-                f_tmp.1,
-            )?,
+            ContactModel::Frictionless(law) => with_law!(&law),
+            ContactModel::LinearCoulomb(law) => with_law!(&law),
         };
         // The bodies view borrowed dst immutably for positions; the force
         // arrays are disjoint fields, so the borrow checker sees them apart.
