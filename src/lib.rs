@@ -35,6 +35,7 @@ pub mod geom;
 pub mod graph;
 pub mod integrate;
 pub mod neighbor;
+pub mod protocol;
 pub mod scene;
 pub mod status;
 pub mod timestep;

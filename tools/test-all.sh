@@ -3,8 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
-cargo clippy --all-targets -- -D warnings
+cargo clippy --workspace --all-targets -- -D warnings
 cargo build --no-default-features
-cargo test
+cargo test --workspace
 # The C examples again, under AddressSanitizer and UBSan.
 DEM2D_SANITIZE=1 cargo test --test c_examples

@@ -20,6 +20,7 @@
 
 mod config;
 mod measure;
+mod moduli;
 mod step;
 
 pub use config::{Capacities, ContactModel, StepParams};
@@ -412,8 +413,10 @@ impl<'a> Scene<'a> {
         if !self.cell.periodic && l != Mat2::zeros() {
             return Err(Status::InvalidArgument);
         }
+        // The forces of the current state stay valid: the affine velocity
+        // enters the relative velocity at the next force evaluation, which
+        // uses the new `L`. A servo may change `L` every step at no extra cost.
         self.cell.l = l;
-        self.forces_valid = false;
         Ok(())
     }
 

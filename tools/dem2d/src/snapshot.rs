@@ -1,0 +1,248 @@
+//! A snapshot: the state at a chosen strain, the motion to a later state
+//! (position differences, as in seed 001) and the void-cell analysis of it.
+
+use dem2d::geom::{Mat2, Real, Vec2};
+use dem2d::graph::{Assembly, Domain};
+use dem2d::scene::Scene;
+use dem2d::voidcell::{self, Motion, Options, SlipSense, StructureOptions};
+
+/// A scene's state in particle-id order.
+#[derive(Clone, Debug)]
+pub struct State {
+    /// Vertical strain of the state.
+    pub strain: Real,
+    /// Cell matrix.
+    pub h: Mat2,
+    /// Positions (wrapped into the cell).
+    pub x: Vec<Vec2>,
+    /// Radii.
+    pub r: Vec<Real>,
+    /// Rotation angles.
+    pub angle: Vec<Real>,
+    /// Velocities (fluctuating part).
+    pub v: Vec<Vec2>,
+    /// Spins.
+    pub omega: Vec<Real>,
+    /// Contacts with a normal force: ids, image shift, `[fn, ft]`.
+    pub contacts: Vec<([u32; 2], [i32; 2], [Real; 2])>,
+}
+
+impl State {
+    /// Captures `scene` at vertical strain `strain`.
+    pub fn capture(scene: &Scene, strain: Real) -> State {
+        let n = scene.len();
+        let ids = scene.ids();
+        let mut s = State {
+            strain,
+            h: scene.cell().h,
+            x: vec![Vec2::zeros(); n],
+            r: vec![0.0; n],
+            angle: vec![0.0; n],
+            v: vec![Vec2::zeros(); n],
+            omega: vec![0.0; n],
+            contacts: Vec::new(),
+        };
+        for (k, &id) in ids.iter().enumerate() {
+            let i = id as usize;
+            s.x[i] = scene.positions()[k];
+            s.r[i] = scene.radii()[k];
+            s.angle[i] = scene.angles()[k];
+            s.v[i] = scene.velocities()[k];
+            s.omega[i] = scene.spins()[k];
+        }
+        let (pairs, shifts) = scene.pairs();
+        for ((p, sh), f) in pairs.iter().zip(shifts).zip(scene.pair_forces()) {
+            if f[0] > 0.0 {
+                let (a, b) = (ids[p[0] as usize], ids[p[1] as usize]);
+                s.contacts.push(([a, b], *sh, *f));
+            }
+        }
+        s
+    }
+}
+
+/// One void cell's results.
+#[derive(Clone, Debug)]
+pub struct CellRow {
+    /// Corner positions, unwrapped around the first corner.
+    pub polygon: Vec<Vec2>,
+    /// Area.
+    pub area: Real,
+    /// Centroid (wrapped into the cell).
+    pub centroid: Vec2,
+    /// Valence (half-edges walked).
+    pub valence: u32,
+    /// Displacement gradient over the interval.
+    pub l: Mat2,
+    /// `|D_i| / |D|`.
+    pub d_ratio: Real,
+    /// Slip filter for `beta+` and `beta-`.
+    pub slip: [Real; 2],
+    /// Material rotation `(L21 - L12) / 2` over the interval.
+    pub material_rotation: Real,
+    /// Mean rotation of the corner particles over the interval.
+    pub corner_rotation: Real,
+    /// Nearly rigid cluster id, or -1.
+    pub cluster: i64,
+}
+
+/// A snapshot's analysis.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    /// The state at the start.
+    pub start: State,
+    /// Vertical strain at the end of the interval.
+    pub end_strain: Real,
+    /// Displacements of the particles over the interval (id order).
+    pub displacement: Vec<Vec2>,
+    /// Rotation increments of the particles over the interval.
+    pub rotation: Vec<Real>,
+    /// Whether each particle is in the load-bearing graph.
+    pub load_bearing: Vec<bool>,
+    /// Whether each particle is among the most rapidly rotating.
+    pub fastest: Vec<bool>,
+    /// The cells.
+    pub cells: Vec<CellRow>,
+    /// Mean displacement gradient `F - I` of the cell.
+    pub mean_gradient: Mat2,
+    /// Graph counts: nodes, edges, cells, rattlers.
+    pub counts: [u32; 4],
+    /// Named scalars of the structure analysis (seed 001).
+    pub structures: Vec<(String, Real)>,
+}
+
+/// Analyses the motion from `a` to `b`: geometry and contacts of `a`,
+/// displacements `b - a` unwrapped to the affine image nearest to each
+/// particle, rotation increments as spins.
+pub fn analyse(
+    a: &State,
+    b: &State,
+    beta_deg: Real,
+    rigid: Real,
+    fast: Real,
+) -> Result<Analysis, String> {
+    let n = a.x.len();
+    let f = b.h * a.h.try_inverse().ok_or("degenerate cell")?;
+    let hinv = b.h.try_inverse().ok_or("degenerate cell")?;
+    let disp: Vec<Vec2> =
+        a.x.iter()
+            .zip(&b.x)
+            .map(|(x0, x1)| {
+                let mut d = x1 - f * x0;
+                let s = hinv * d;
+                d -= b.h * Vec2::new(s.x.round(), s.y.round());
+                d + (f - Mat2::identity()) * x0
+            })
+            .collect();
+    let rot: Vec<Real> = a.angle.iter().zip(&b.angle).map(|(p, q)| q - p).collect();
+    let pairs: Vec<[u32; 2]> = a.contacts.iter().map(|c| c.0).collect();
+    let shifts: Vec<[i32; 2]> = a.contacts.iter().map(|c| c.1).collect();
+    let forces: Vec<Real> = a.contacts.iter().map(|c| c.2[0]).collect();
+    let asm = Assembly {
+        positions: &a.x,
+        radii: &a.r,
+        pairs: &pairs,
+        shifts: &shifts,
+        forces: &forces,
+        domain: Domain::Periodic(a.h),
+    };
+    let motion = Motion {
+        motion: &disp,
+        spins: &rot,
+        cell_gradient: f - Mat2::identity(),
+    };
+    let opts = Options {
+        structures: StructureOptions {
+            rigid_fraction: rigid,
+            fastest_fraction: fast,
+            ..StructureOptions::default()
+        },
+        ..Options::default()
+    };
+    let words = voidcell::workspace_size(n, pairs.len()).div_ceil(8);
+    let mut ws = vec![0u64; words];
+    // SAFETY: a u64 buffer viewed as bytes; alignment 8 >= what the
+    // workspace needs, length exactly `8 * words`.
+    let bytes = unsafe { std::slice::from_raw_parts_mut(ws.as_mut_ptr() as *mut u8, words * 8) };
+    let vc = voidcell::analyse(&asm, &motion, &opts, bytes)
+        .map_err(|e| format!("void-cell analysis: {e:?}"))?;
+    let nc = vc.graph.cells();
+    let beta = beta_deg.to_radians();
+    let mut plus = vec![0.0; nc];
+    let mut minus = vec![0.0; nc];
+    let mut ratio = vec![0.0; nc];
+    voidcell::slip_filter(&vc, beta, SlipSense::Plus, &mut plus)
+        .map_err(|e| format!("slip filter: {e:?}"))?;
+    voidcell::slip_filter(&vc, beta, SlipSense::Minus, &mut minus)
+        .map_err(|e| format!("slip filter: {e:?}"))?;
+    voidcell::deformation_ratio(&vc, &mut ratio).map_err(|e| format!("|D_i|/|D|: {e:?}"))?;
+    let g = &vc.graph;
+    let mut cells = Vec::with_capacity(nc);
+    for c in 0..nc {
+        let range = g.face_range(c);
+        let k0 = range.start;
+        let x0 = a.x[g.face_nodes[k0] as usize];
+        let polygon = range.map(|k| x0 + g.relative_position(k0, k)).collect();
+        let s = hinv_wrap(&a.h, vc.centroid[c]);
+        let cl = vc.structures.cell_cluster[c];
+        cells.push(CellRow {
+            polygon,
+            area: vc.area[c],
+            centroid: s,
+            valence: vc.valence[c],
+            l: vc.gradient[c],
+            d_ratio: ratio[c],
+            slip: [plus[c], minus[c]],
+            material_rotation: vc.material_spin(c),
+            corner_rotation: vc.corner_spin[c],
+            cluster: if cl == dem2d::graph::NONE {
+                -1
+            } else {
+                cl as i64
+            },
+        });
+    }
+    let r = g.report;
+    let st = vc.structures.stats;
+    let big = vc
+        .structures
+        .clusters
+        .iter()
+        .map(|c| c.size)
+        .fold(0.0, Real::max);
+    let structures = vec![
+        ("d50".to_string(), st.d50),
+        ("rigid_cells".to_string(), st.rigid_cells as Real),
+        ("clusters".to_string(), st.clusters as Real),
+        ("largest_cluster_size_d50".to_string(), big),
+        (
+            "uniform_spin_clusters".to_string(),
+            st.uniform_clusters as Real,
+        ),
+        ("spin_match_fraction".to_string(), st.spin_match_fraction),
+        ("valence_least_deforming".to_string(), st.low_valence),
+        ("valence_most_deforming".to_string(), st.high_valence),
+    ];
+    let mut fastest = vec![false; n];
+    for &p in vc.structures.fastest {
+        fastest[p as usize] = true;
+    }
+    Ok(Analysis {
+        start: a.clone(),
+        end_strain: b.strain,
+        displacement: disp.clone(),
+        rotation: rot.clone(),
+        load_bearing: g.node_kept.iter().map(|&k| k != 0).collect(),
+        fastest,
+        cells,
+        mean_gradient: vc.means.gradient,
+        counts: [r.nodes, r.edges, r.cells, r.rattlers],
+        structures,
+    })
+}
+
+/// Wraps a point into the cell `h` (origin at 0).
+fn hinv_wrap(h: &Mat2, x: Vec2) -> Vec2 {
+    let s = h.try_inverse().map(|hi| hi * x).unwrap_or(x);
+    h * Vec2::new(s.x - s.x.floor(), s.y - s.y.floor())
+}

@@ -1,0 +1,176 @@
+//! The command end to end on a tiny scene, and its refusals.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const TINY: &str = r#"
+seed = 3
+[particles]
+count = 120
+[loading]
+increment = 2e-5
+final_strain = 2e-4
+[snapshots]
+strains = [2e-5]
+interval = 4e-5
+"#;
+
+fn dem2d() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_dem2d"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("dem2d-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
+    for r in &rows {
+        assert_eq!(r.len(), head.len(), "{}", path.display());
+    }
+    (head, rows)
+}
+
+#[test]
+fn a_tiny_scene_runs_end_to_end_and_its_outputs_parse() {
+    let dir = tmp("run");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(&scene, TINY).unwrap();
+    let out = dir.join("out");
+    let st = dem2d()
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let (head, rows) = csv(&out.join("series.csv"));
+    assert_eq!(head[0], "increment");
+    assert_eq!(rows.len(), 10);
+    let sv = head.iter().position(|h| h == "strain_vertical").unwrap();
+    for (k, r) in rows.iter().enumerate() {
+        // The vertical strain follows the program.
+        assert!((r[sv] - 2e-5 * (k + 1) as f64).abs() < 1e-12);
+    }
+    let snap = out.join("snapshot_0.0020pct");
+    let (ch, cells) = csv(&snap.join("cells.csv"));
+    assert_eq!(ch[1], "area");
+    assert!(!cells.is_empty());
+    let (_, parts) = csv(&snap.join("particles.csv"));
+    assert_eq!(parts.len(), 120);
+    let vtk = std::fs::read_to_string(snap.join("cells.vtk")).unwrap();
+    assert!(vtk.starts_with("# vtk DataFile Version 3.0\n"));
+    let polys = vtk
+        .lines()
+        .find(|l| l.starts_with("POLYGONS "))
+        .and_then(|l| l.split(' ').nth(1))
+        .and_then(|n| n.parse::<usize>().ok())
+        .unwrap();
+    assert_eq!(polys, cells.len());
+    let pv = std::fs::read_to_string(snap.join("particles.vtk")).unwrap();
+    assert!(pv.contains("POINTS 120 double"));
+    for f in [
+        "stress_strain.svg",
+        "snapshot_0.0020pct/slip_plus.svg",
+        "snapshot_0.0020pct/slip_minus.svg",
+        "snapshot_0.0020pct/deformation.svg",
+        "snapshot_0.0020pct/rotation.svg",
+    ] {
+        let s = std::fs::read_to_string(out.join(f)).unwrap();
+        assert!(
+            s.contains("<svg") && s.trim_end().ends_with("</svg>"),
+            "{f}"
+        );
+    }
+    // An existing output folder is not written over without --force.
+    let again = dem2d()
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(!again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn refused(text: &str) -> String {
+    let dir = tmp(&format!("bad{}", text.len()));
+    let scene = dir.join("bad.toml");
+    std::fs::write(&scene, text).unwrap();
+    let o = dem2d()
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            dir.join("o").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(
+        !dir.join("o").exists(),
+        "nothing is written for a bad scene"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn bad_scene_files_are_refused_with_the_field_named() {
+    let e = refused("[contact]\nknn = 3.0\n");
+    assert!(e.contains("knn"), "{e}");
+    let e = refused("[contact]\nmu = -1.0\n");
+    assert!(e.contains("contact.mu"), "{e}");
+    let e = refused("[particles]\ncount = \"many\"\n");
+    assert!(e.contains("count"), "{e}");
+    let e = refused("[integration]\nintegrator = \"rk4\"\n");
+    assert!(e.contains("integration.integrator"), "{e}");
+    let e = refused("[snapshots]\nstrains = [0.9]\n");
+    assert!(e.contains("snapshots.strains[0]"), "{e}");
+}
+
+#[test]
+fn the_default_scene_prints_and_parses_back() {
+    let o = dem2d().arg("scene").output().unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("count = 4008"));
+    let dir = tmp("scene");
+    let f = dir.join("s.toml");
+    std::fs::write(&f, &text).unwrap();
+    // Parsing back: an invalid field would fail; run it only to the parse
+    // (an existing non-empty output folder stops it before any work).
+    let out = dir.join("full");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("x"), "x").unwrap();
+    let r = dem2d()
+        .args([
+            "run",
+            f.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&r.stderr).contains("exists and is not empty"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
