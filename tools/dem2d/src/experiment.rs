@@ -179,7 +179,13 @@ pub fn run(sf: &SceneFile, obs: &mut dyn Observer) -> Result<Outcome, String> {
         CompactionTarget::Pressure(p) => p,
         CompactionTarget::VoidRatio(_) => first.pressure,
     };
-    let compacted = hold_pressure(&mut scene, p0, &servo, &eq, dt, |pr| {
+    // The strict equilibrium of the compacted state may take longer than an
+    // increment's relaxation: it gets the compaction's step cap.
+    let eq_compacted = Equilibrium {
+        max_steps: k.max_steps,
+        ..eq
+    };
+    let compacted = hold_pressure(&mut scene, p0, &servo, &eq_compacted, dt, |pr| {
         obs.tick(
             first.steps + pr.steps,
             &format!(

@@ -6,7 +6,9 @@
 //! ```
 
 mod charts;
+mod dump;
 mod experiment;
+mod host;
 mod output;
 mod scene_file;
 mod snapshot;
@@ -26,7 +28,12 @@ const USAGE: &str = "usage:
       series, snapshots, charts, maps and VTK files into the output folder.
       An existing output folder is only reused with --force.
   dem2d scene [--quick]
-      Prints the default scene file (every field, with its default).";
+      Prints the default scene file (every field, with its default).
+  dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG] [--force]
+      Void cells of a LAMMPS or LIGGGHTS dump (columns id, x y or xs ys,
+      radius or diameter; vx vy omegaz optional): contacts from overlaps,
+      motion from the first to the last frame (or DUMP to DUMP2), or the
+      velocities of a single frame. Writes the snapshot tables, maps and VTK.";
 
 struct Bar {
     bar: Option<ProgressBar>,
@@ -94,23 +101,33 @@ fn main() -> ExitCode {
 fn real_main(args: &[String]) -> Result<(), String> {
     let mut it = args.iter();
     let cmd = it.next().map(String::as_str).unwrap_or("--help");
-    let mut file: Option<PathBuf> = None;
     let (mut quick, mut force, mut quiet) = (false, false, false);
     let mut out: Option<PathBuf> = None;
+    let mut beta: Option<f64> = None;
+    let mut files: Vec<PathBuf> = Vec::new();
     while let Some(a) = it.next() {
         match a.as_str() {
+            "--beta" => {
+                let v = it.next().ok_or("--beta needs an angle in degrees")?;
+                beta = Some(v.parse().map_err(|_| format!("--beta {v}: not a number"))?);
+            }
             "--quick" => quick = true,
             "--force" => force = true,
             "--quiet" => quiet = true,
             "--out" => out = Some(it.next().ok_or("--out needs a folder")?.into()),
             s if s.starts_with("--") => return Err(format!("unknown option {s}\n{USAGE}")),
-            s => {
-                if file.replace(s.into()).is_some() {
-                    return Err(format!("more than one scene file\n{USAGE}"));
-                }
-            }
+            s => files.push(s.into()),
         }
     }
+    if cmd == "analyse" {
+        let dir = out.unwrap_or_else(|| PathBuf::from("dem2d-analysis"));
+        let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+        return analyse_dumps(&refs, &dir, beta.unwrap_or(52.0), force, quiet);
+    }
+    if files.len() > 1 {
+        return Err(format!("more than one scene file\n{USAGE}"));
+    }
+    let file = files.pop();
     let mut sf = match &file {
         Some(f) => {
             let text = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
@@ -188,40 +205,85 @@ fn run(sf: &SceneFile, force: bool, quiet: bool) -> Result<(), String> {
         let name = format!("snapshot_{:.4}pct", 100.0 * a.start.strain);
         let sd = dir.join(&name);
         std::fs::create_dir_all(&sd).map_err(io)?;
-        output::write(&sd, "cells.csv", &output::cells_csv(a)).map_err(io)?;
-        output::write(&sd, "particles.csv", &output::particles_csv(a)).map_err(io)?;
-        output::write(&sd, "cells.vtk", &output::cells_vtk(a)).map_err(io)?;
-        output::write(&sd, "particles.vtk", &output::particles_vtk(a)).map_err(io)?;
         let strain = format!(
-            "{:.3} % to {:.3} %",
+            "strain {:.3} % to {:.3} %",
             100.0 * a.start.strain,
             100.0 * a.end_strain
         );
-        let beta = sf.snapshots.beta_degrees;
-        charts::cell_map(
-            a,
-            &|c| a.cells[c].slip[0],
-            &format!("Slip deviations beta+ = {beta} deg, strain {strain}"),
-            &sd.join("slip_plus.svg"),
-        )?;
-        charts::cell_map(
-            a,
-            &|c| a.cells[c].slip[1],
-            &format!("Slip deviations beta- = {beta} deg, strain {strain}"),
-            &sd.join("slip_minus.svg"),
-        )?;
-        charts::cell_map(
-            a,
-            &|c| a.cells[c].d_ratio,
-            &format!("|D_i| / |D|, strain {strain}"),
-            &sd.join("deformation.svg"),
-        )?;
-        charts::spin_map(a, &sd.join("rotation.svg"))?;
+        write_snapshot(&sd, a, sf.snapshots.beta_degrees, &strain)?;
     }
     let summary = summary(sf, &o, wall);
     output::write(&dir, "summary.txt", &summary).map_err(io)?;
     if !quiet {
         print!("{summary}");
+    }
+    Ok(())
+}
+
+/// The tables, VTK files and maps of one analysis into `sd`.
+fn write_snapshot(sd: &Path, a: &snapshot::Analysis, beta: f64, label: &str) -> Result<(), String> {
+    let io = |e: std::io::Error| format!("writing into {}: {e}", sd.display());
+    let h = a.start.h;
+    let cell = format!(
+        "h11,h12,h21,h22,periodic\n{:.17e},{:.17e},{:.17e},{:.17e},{}\n",
+        h[(0, 0)],
+        h[(0, 1)],
+        h[(1, 0)],
+        h[(1, 1)],
+        a.start.periodic as u8
+    );
+    output::write(sd, "cell.csv", &cell).map_err(io)?;
+    output::write(sd, "cells.csv", &output::cells_csv(a)).map_err(io)?;
+    output::write(sd, "particles.csv", &output::particles_csv(a)).map_err(io)?;
+    output::write(sd, "cells.vtk", &output::cells_vtk(a)).map_err(io)?;
+    output::write(sd, "particles.vtk", &output::particles_vtk(a)).map_err(io)?;
+    charts::cell_map(
+        a,
+        &|c| a.cells[c].slip[0],
+        &format!("Slip deviations beta+ = {beta} deg, {label}"),
+        &sd.join("slip_plus.svg"),
+    )?;
+    charts::cell_map(
+        a,
+        &|c| a.cells[c].slip[1],
+        &format!("Slip deviations beta- = {beta} deg, {label}"),
+        &sd.join("slip_minus.svg"),
+    )?;
+    charts::cell_map(
+        a,
+        &|c| a.cells[c].d_ratio,
+        &format!("|D_i| / |D|, {label}"),
+        &sd.join("deformation.svg"),
+    )?;
+    charts::spin_map(a, &sd.join("rotation.svg"))
+}
+
+fn analyse_dumps(
+    files: &[&Path],
+    dir: &Path,
+    beta: f64,
+    force: bool,
+    quiet: bool,
+) -> Result<(), String> {
+    let (a, b) = host::frames(files)?;
+    prepare_output(dir, force)?;
+    let an = host::analyse_frames(&a, b.as_ref(), beta)?;
+    let label = match &b {
+        Some(b) => format!("timesteps {} to {}", a.timestep, b.timestep),
+        None => format!("timestep {} (velocities)", a.timestep),
+    };
+    write_snapshot(dir, &an, beta, &label)?;
+    let [nodes, edges, cells, rattlers] = an.counts;
+    let mut s = format!(
+        "{} particles, {label}: {nodes} load-bearing ({rattlers} rattlers), {edges} contacts, {cells} void cells\n",
+        a.id.len()
+    );
+    for (k, v) in &an.structures {
+        let _ = writeln!(s, "    {k} = {v:.4}");
+    }
+    output::write(dir, "summary.txt", &s).map_err(|e| format!("{}: {e}", dir.display()))?;
+    if !quiet {
+        print!("{s}");
     }
     Ok(())
 }

@@ -13,6 +13,8 @@ pub struct State {
     pub strain: Real,
     /// Cell matrix.
     pub h: Mat2,
+    /// Periodic cell (else an open domain).
+    pub periodic: bool,
     /// Positions (wrapped into the cell).
     pub x: Vec<Vec2>,
     /// Radii.
@@ -35,6 +37,7 @@ impl State {
         let mut s = State {
             strain,
             h: scene.cell().h,
+            periodic: scene.cell().periodic,
             x: vec![Vec2::zeros(); n],
             r: vec![0.0; n],
             angle: vec![0.0; n],
@@ -121,7 +124,6 @@ pub fn analyse(
     rigid: Real,
     fast: Real,
 ) -> Result<Analysis, String> {
-    let n = a.x.len();
     let f = b.h * a.h.try_inverse().ok_or("degenerate cell")?;
     let hinv = b.h.try_inverse().ok_or("degenerate cell")?;
     let disp: Vec<Vec2> =
@@ -135,6 +137,32 @@ pub fn analyse(
             })
             .collect();
     let rot: Vec<Real> = a.angle.iter().zip(&b.angle).map(|(p, q)| q - p).collect();
+    analyse_motion(
+        a,
+        disp,
+        rot,
+        f - Mat2::identity(),
+        b.strain,
+        beta_deg,
+        rigid,
+        fast,
+    )
+}
+
+/// Analyses a given motion of state `a` (displacements or velocities,
+/// rotations or spins, and the cell's gradient).
+#[allow(clippy::too_many_arguments)]
+pub fn analyse_motion(
+    a: &State,
+    disp: Vec<Vec2>,
+    rot: Vec<Real>,
+    cell_gradient: Mat2,
+    end_strain: Real,
+    beta_deg: Real,
+    rigid: Real,
+    fast: Real,
+) -> Result<Analysis, String> {
+    let n = a.x.len();
     let pairs: Vec<[u32; 2]> = a.contacts.iter().map(|c| c.0).collect();
     let shifts: Vec<[i32; 2]> = a.contacts.iter().map(|c| c.1).collect();
     let forces: Vec<Real> = a.contacts.iter().map(|c| c.2[0]).collect();
@@ -144,12 +172,16 @@ pub fn analyse(
         pairs: &pairs,
         shifts: &shifts,
         forces: &forces,
-        domain: Domain::Periodic(a.h),
+        domain: if a.periodic {
+            Domain::Periodic(a.h)
+        } else {
+            Domain::Open
+        },
     };
     let motion = Motion {
         motion: &disp,
         spins: &rot,
-        cell_gradient: f - Mat2::identity(),
+        cell_gradient,
     };
     let opts = Options {
         structures: StructureOptions {
@@ -183,7 +215,11 @@ pub fn analyse(
         let k0 = range.start;
         let x0 = a.x[g.face_nodes[k0] as usize];
         let polygon = range.map(|k| x0 + g.relative_position(k0, k)).collect();
-        let s = hinv_wrap(&a.h, vc.centroid[c]);
+        let s = if a.periodic {
+            hinv_wrap(&a.h, vc.centroid[c])
+        } else {
+            vc.centroid[c]
+        };
         let cl = vc.structures.cell_cluster[c];
         cells.push(CellRow {
             polygon,
@@ -229,7 +265,7 @@ pub fn analyse(
     }
     Ok(Analysis {
         start: a.clone(),
-        end_strain: b.strain,
+        end_strain,
         displacement: disp.clone(),
         rotation: rot.clone(),
         load_bearing: g.node_kept.iter().map(|&k| k != 0).collect(),

@@ -94,6 +94,59 @@ fn a_tiny_scene_runs_end_to_end_and_its_outputs_parse() {
             "{f}"
         );
     }
+    // The same state as a LAMMPS dump, and an affinely deformed copy of
+    // it: `dem2d analyse` must give every cell exactly the imposed
+    // gradient (the patch test, through files and contact detection).
+    let (_, cell) = csv(&snap.join("cell.csv"));
+    let side = [cell[0][0], cell[0][3]];
+    assert_eq!((cell[0][1], cell[0][2], cell[0][4]), (0.0, 0.0, 1.0));
+    let e = [1.5e-3, -2.0e-3];
+    let dump = |scale: [f64; 2]| {
+        let mut t = format!(
+            "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS pp pp pp\n0 {:.17e}\n0 {:.17e}\n-0.5 0.5\nITEM: ATOMS id x y z radius\n",
+            parts.len(),
+            side[0] * scale[0],
+            side[1] * scale[1]
+        );
+        for p in &parts {
+            t += &format!(
+                "{} {:.17e} {:.17e} 0 {:.17e}\n",
+                p[0] as u64 + 1,
+                p[1] * scale[0],
+                p[2] * scale[1],
+                p[3]
+            );
+        }
+        t
+    };
+    let d0 = dir.join("a.dump");
+    let d1 = dir.join("b.dump");
+    std::fs::write(&d0, dump([1.0, 1.0])).unwrap();
+    std::fs::write(&d1, dump([1.0 + e[0], 1.0 + e[1]])).unwrap();
+    let an = dir.join("an");
+    let st = dem2d()
+        .args([
+            "analyse",
+            d0.to_str().unwrap(),
+            d1.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            an.to_str().unwrap(),
+        ])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let (h, rows) = csv(&an.join("cells.csv"));
+    let l11 = h.iter().position(|c| c == "L11").unwrap();
+    assert!(!rows.is_empty());
+    for r in &rows {
+        // Positions carry 17 digits; the gradient of a cell of size ~1 in a
+        // cell of size ~10 keeps ~1e-12 relative of the imposed 1e-3.
+        assert!((r[l11] - e[0]).abs() < 1e-9 * e[0].abs(), "{r:?}");
+        assert!(r[l11 + 1].abs() < 1e-12 && r[l11 + 2].abs() < 1e-12);
+        assert!((r[l11 + 3] - e[1]).abs() < 1e-9 * e[1].abs(), "{r:?}");
+    }
+
     // An existing output folder is not written over without --force.
     let again = dem2d()
         .args([
