@@ -18,11 +18,13 @@
 //! identifier given at [`Scene::add_disk`], its insertion index) to follow a
 //! particle.
 
+mod checkpoint;
 mod config;
 mod measure;
 mod moduli;
 mod step;
 
+pub use checkpoint::{CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
 pub use config::{Capacities, ContactModel, StepParams};
 pub use measure::Momentum;
 pub use step::StepStats;

@@ -1,0 +1,402 @@
+//! Checkpoints: the whole committed state of a scene as bytes, read back
+//! bit for bit.
+//!
+//! Layout (version 1): the magic `DEM2DCK1`, the format version, an
+//! endianness marker, the capacities, the counts (particles, walls, pairs,
+//! wall pairs, history length), then the parameters, the cell, the scalars
+//! of the step and every committed array in storage order, and last an
+//! FNV-1a 64 checksum of all bytes before it. Numbers are in the machine's
+//! byte order; a checkpoint from a machine of the other order is refused
+//! (`Unsupported`). A restored scene continues exactly as the original
+//! would have: same particle order, pair list, histories, forces and
+//! rebuild bounds.
+
+use super::{ContactModel, Scene, StepParams, StepStats};
+use crate::arena::Plain;
+use crate::cell::Cell;
+use crate::contact::{Frictionless, LinearCoulomb};
+use crate::geom::{Mat2, Real, Vec2};
+use crate::integrate::{Damping, Integrator};
+use crate::status::{Result, Status};
+
+/// First bytes of every checkpoint.
+pub const CHECKPOINT_MAGIC: [u8; 8] = *b"DEM2DCK1";
+/// Format version written by this build.
+pub const CHECKPOINT_VERSION: u32 = 1;
+const ENDIAN: u32 = 0x0102_0304;
+const HEADER: usize = 8 + 4 + 4 + 5 * 8 + 5 * 8;
+
+/// FNV-1a, 64 bits.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+fn as_bytes<T: Plain>(s: &[T]) -> &[u8] {
+    // SAFETY: `Plain` types are `Copy` data without padding or pointers
+    // (the trait's contract); viewing them as bytes reads initialised memory.
+    unsafe { core::slice::from_raw_parts(s.as_ptr() as *const u8, core::mem::size_of_val(s)) }
+}
+
+/// Where bytes go: a counter or a buffer.
+struct Sink<'b> {
+    out: Option<&'b mut [u8]>,
+    at: usize,
+}
+
+impl Sink<'_> {
+    fn bytes(&mut self, b: &[u8]) {
+        if let Some(o) = self.out.as_deref_mut() {
+            o[self.at..self.at + b.len()].copy_from_slice(b);
+        }
+        self.at += b.len();
+    }
+    fn plain<T: Plain>(&mut self, s: &[T]) {
+        self.bytes(as_bytes(s));
+    }
+    fn u64(&mut self, v: u64) {
+        self.bytes(&v.to_ne_bytes());
+    }
+}
+
+/// Reads what a [`Sink`] wrote.
+struct Source<'b> {
+    bytes: &'b [u8],
+    at: usize,
+}
+
+impl Source<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8]> {
+        let end = self.at.checked_add(n).ok_or(Status::InvalidArgument)?;
+        let b = self.bytes.get(self.at..end).ok_or(Status::BufferTooSmall)?;
+        self.at = end;
+        Ok(b)
+    }
+    fn plain<T: Plain>(&mut self, dst: &mut [T]) -> Result<()> {
+        let n = core::mem::size_of_val(dst);
+        let src = self.take(n)?;
+        // SAFETY: `dst` is `n` bytes of `Plain` data; the checkpoint was
+        // written from values of the same type (checked by the checksum and
+        // the header), so the copied bytes form valid values.
+        let d = unsafe { core::slice::from_raw_parts_mut(dst.as_mut_ptr() as *mut u8, n) };
+        d.copy_from_slice(src);
+        Ok(())
+    }
+    fn u64(&mut self) -> Result<u64> {
+        let b = self.take(8)?;
+        Ok(u64::from_ne_bytes(
+            b.try_into().map_err(|_| Status::InvalidArgument)?,
+        ))
+    }
+}
+
+fn write_params(w: &mut Sink, p: &StepParams) {
+    let (tag, v) = match p.model {
+        ContactModel::Frictionless(f) => (0u64, [f.kn, 0.0, 0.0, f.damping_ratio]),
+        ContactModel::LinearCoulomb(l) => (1u64, [l.kn, l.kt, l.mu, l.damping_ratio]),
+    };
+    w.u64(tag);
+    w.plain(&v);
+    w.u64(p.integrator as i32 as u64);
+    w.plain(&[
+        p.damping.local,
+        p.damping.viscous,
+        p.gravity.x,
+        p.gravity.y,
+        p.skin,
+        p.max_overlap_fraction,
+        p.thickness,
+    ]);
+}
+
+fn read_params(r: &mut Source) -> Result<StepParams> {
+    let tag = r.u64()?;
+    let mut v = [0.0; 4];
+    r.plain(&mut v)?;
+    let model = match tag {
+        0 => ContactModel::Frictionless(Frictionless {
+            kn: v[0],
+            damping_ratio: v[3],
+        }),
+        1 => ContactModel::LinearCoulomb(LinearCoulomb {
+            kn: v[0],
+            kt: v[1],
+            mu: v[2],
+            damping_ratio: v[3],
+        }),
+        _ => return Err(Status::Unsupported),
+    };
+    let integrator = Integrator::from_raw(r.u64()? as i32)?;
+    let mut d = [0.0; 7];
+    r.plain(&mut d)?;
+    let p = StepParams {
+        model,
+        integrator,
+        damping: Damping {
+            local: d[0],
+            viscous: d[1],
+        },
+        gravity: Vec2::new(d[2], d[3]),
+        skin: d[4],
+        max_overlap_fraction: d[5],
+        thickness: d[6],
+    };
+    p.validate()?;
+    Ok(p)
+}
+
+fn write_stats(w: &mut Sink, s: &StepStats) {
+    w.u64(s.contacts as u64);
+    w.u64(s.wall_contacts as u64);
+    w.plain(&[
+        s.mean_contact_force,
+        s.mean_unbalanced_force,
+        s.unbalanced_ratio,
+        s.kinetic_translational,
+        s.kinetic_rotational,
+        s.max_overlap_ratio,
+    ]);
+    w.u64(s.rebuilt as u64);
+}
+
+fn read_stats(r: &mut Source) -> Result<StepStats> {
+    let contacts = r.u64()? as usize;
+    let wall_contacts = r.u64()? as usize;
+    let mut v = [0.0; 6];
+    r.plain(&mut v)?;
+    let rebuilt = r.u64()? != 0;
+    Ok(StepStats {
+        contacts,
+        wall_contacts,
+        mean_contact_force: v[0],
+        mean_unbalanced_force: v[1],
+        unbalanced_ratio: v[2],
+        kinetic_translational: v[3],
+        kinetic_rotational: v[4],
+        max_overlap_ratio: v[5],
+        rebuilt,
+    })
+}
+
+/// Bytes of the arrays `write_state` writes, for the given counts (kept
+/// next to it: a new array goes into both).
+fn array_bytes(n: usize, nw: usize, np: usize, nwp: usize, hl: usize) -> usize {
+    let v2 = core::mem::size_of::<Vec2>();
+    let wall = core::mem::size_of::<crate::wall::Wall>();
+    let dynamic = 3 * v2 + 3 * 8;
+    let statics = 3 * 8 + 4 + v2;
+    let scratch = v2 + 8;
+    n * (dynamic + statics + scratch)
+        + np * (8 + 8 + 8 * hl + 16)
+        + nwp * (8 * hl + 16 + 8)
+        + nw * (2 * v2 + wall)
+}
+
+impl<'a> Scene<'a> {
+    fn write_state(&self, w: &mut Sink) {
+        let c = &self.caps;
+        let s = &self.s;
+        let (n, nw, np, nwp, hl) = (
+            self.n,
+            self.n_walls,
+            s.list.len,
+            s.wpairs.len,
+            self.hist_len,
+        );
+        w.bytes(&CHECKPOINT_MAGIC);
+        w.bytes(&CHECKPOINT_VERSION.to_ne_bytes());
+        w.bytes(&ENDIAN.to_ne_bytes());
+        for v in [c.particles, c.pairs, c.walls, c.wall_pairs, c.bins] {
+            w.u64(v as u64);
+        }
+        for v in [n, nw, np, nwp, hl] {
+            w.u64(v as u64);
+        }
+        write_params(w, &self.params);
+        w.plain(&[self.cell.h, self.cell.l, self.h_ref]);
+        w.plain(&[self.cell.origin]);
+        w.u64(self.cell.periodic as u64);
+        w.plain(&[
+            self.time,
+            self.delta_max,
+            self.v_max,
+            self.a_max,
+            self.wall_shift,
+            self.r_max,
+        ]);
+        w.u64(self.steps);
+        w.u64(self.forces_valid as u64 | (self.list_valid as u64) << 1);
+        write_stats(w, &self.last);
+        let d = &s.cur;
+        w.plain(&d.x[..n]);
+        w.plain(&d.v[..n]);
+        w.plain(&d.theta[..n]);
+        w.plain(&d.omega[..n]);
+        w.plain(&d.f[..n]);
+        w.plain(&d.torque[..n]);
+        let st = &s.stat;
+        w.plain(&st.radius[..n]);
+        w.plain(&st.inv_mass[..n]);
+        w.plain(&st.inv_inertia[..n]);
+        w.plain(&st.id[..n]);
+        w.plain(&st.x_ref[..n]);
+        w.plain(&s.list.pairs[..np]);
+        w.plain(&s.list.shifts[..np]);
+        w.plain(&s.vals.hist[..np * hl]);
+        w.plain(&s.vals.force[..np]);
+        w.plain(&s.vals.wall_hist[..nwp * hl]);
+        w.plain(&s.vals.wall_force[..nwp]);
+        w.plain(&s.vals.wall_total[..nw]);
+        w.plain(&s.wpairs.pairs[..nwp]);
+        w.plain(&s.walls[..nw]);
+        w.plain(&s.wall_ref[..nw]);
+        w.plain(&s.scratch.acc[..n]);
+        w.plain(&s.scratch.acc_w[..n]);
+    }
+
+    /// Exact size in bytes of this scene's checkpoint now.
+    pub fn checkpoint_size(&self) -> usize {
+        let mut w = Sink { out: None, at: 0 };
+        self.write_state(&mut w);
+        w.at + 8
+    }
+
+    /// Writes the checkpoint into `out` (at least [`Scene::checkpoint_size`]
+    /// bytes) and returns its length; `BufferTooSmall` writes nothing.
+    pub fn write_checkpoint(&self, out: &mut [u8]) -> Result<usize> {
+        let len = self.checkpoint_size();
+        if out.len() < len {
+            return Err(Status::BufferTooSmall);
+        }
+        let mut w = Sink {
+            out: Some(&mut out[..len - 8]),
+            at: 0,
+        };
+        self.write_state(&mut w);
+        let sum = fnv1a(&out[..len - 8]);
+        out[len - 8..len].copy_from_slice(&sum.to_ne_bytes());
+        Ok(len)
+    }
+
+    /// Replaces this scene's state with a checkpoint's. The scene must have
+    /// been created with the same capacities (and a history length at least
+    /// the checkpoint's). Errors, with the scene unchanged: `InvalidArgument`
+    /// for a wrong magic, a bad checksum or an inconsistent size,
+    /// `Unsupported` for another format version or byte order,
+    /// `CapacityExceeded` for other capacities.
+    pub fn restore_checkpoint(&mut self, bytes: &[u8]) -> Result<()> {
+        if bytes.len() < HEADER + 8 || bytes[..8] != CHECKPOINT_MAGIC {
+            return Err(Status::InvalidArgument);
+        }
+        let body = &bytes[..bytes.len() - 8];
+        let sum = u64::from_ne_bytes(bytes[bytes.len() - 8..].try_into().expect("8 bytes"));
+        if fnv1a(body) != sum {
+            return Err(Status::InvalidArgument);
+        }
+        let mut r = Source { bytes: body, at: 8 };
+        let word = |r: &mut Source| -> Result<u32> {
+            Ok(u32::from_ne_bytes(
+                r.take(4)?.try_into().map_err(|_| Status::InvalidArgument)?,
+            ))
+        };
+        if word(&mut r)? != CHECKPOINT_VERSION || word(&mut r)? != ENDIAN {
+            return Err(Status::Unsupported);
+        }
+        let mut caps = [0u64; 5];
+        for c in caps.iter_mut() {
+            *c = r.u64()?;
+        }
+        let c = &self.caps;
+        if caps != [c.particles, c.pairs, c.walls, c.wall_pairs, c.bins].map(|v| v as u64) {
+            return Err(Status::CapacityExceeded);
+        }
+        let mut counts = [0usize; 5];
+        for v in counts.iter_mut() {
+            *v = r.u64()? as usize;
+        }
+        let [n, nw, np, nwp, hl] = counts;
+        if n > c.particles
+            || nw > c.walls
+            || np > c.pairs
+            || nwp > c.wall_pairs
+            || hl > self.hist_len
+        {
+            return Err(Status::CapacityExceeded);
+        }
+        // Parse the scalars first: nothing is changed until they are valid
+        // and the size matches exactly.
+        let params = read_params(&mut r)?;
+        if params.model.history_len() != hl {
+            return Err(Status::InvalidArgument);
+        }
+        let mut m = [Mat2::zeros(); 3];
+        r.plain(&mut m)?;
+        let mut origin = [Vec2::zeros()];
+        r.plain(&mut origin)?;
+        let periodic = r.u64()? != 0;
+        let cell = Cell {
+            h: m[0],
+            origin: origin[0],
+            l: m[1],
+            periodic,
+        };
+        cell.validate()?;
+        let mut sc = [0.0; 6];
+        r.plain(&mut sc)?;
+        let steps = r.u64()?;
+        let flags = r.u64()?;
+        let last = read_stats(&mut r)?;
+        if body.len() - r.at != array_bytes(n, nw, np, nwp, hl) {
+            return Err(Status::InvalidArgument);
+        }
+        // Commit.
+        self.params = params;
+        self.cell = cell;
+        self.h_ref = m[2];
+        self.time = sc[0];
+        self.delta_max = sc[1];
+        self.v_max = sc[2];
+        self.a_max = sc[3];
+        self.wall_shift = sc[4];
+        self.r_max = sc[5];
+        self.steps = steps;
+        self.forces_valid = flags & 1 != 0;
+        self.list_valid = flags & 2 != 0;
+        self.last = last;
+        self.n = n;
+        self.n_walls = nw;
+        let s = &mut self.s;
+        s.list.len = np;
+        s.wpairs.len = nwp;
+        let d = &mut s.cur;
+        r.plain(&mut d.x[..n])?;
+        r.plain(&mut d.v[..n])?;
+        r.plain(&mut d.theta[..n])?;
+        r.plain(&mut d.omega[..n])?;
+        r.plain(&mut d.f[..n])?;
+        r.plain(&mut d.torque[..n])?;
+        let st = &mut s.stat;
+        r.plain(&mut st.radius[..n])?;
+        r.plain(&mut st.inv_mass[..n])?;
+        r.plain(&mut st.inv_inertia[..n])?;
+        r.plain(&mut st.id[..n])?;
+        r.plain(&mut st.x_ref[..n])?;
+        r.plain(&mut s.list.pairs[..np])?;
+        r.plain(&mut s.list.shifts[..np])?;
+        r.plain(&mut s.vals.hist[..np * hl])?;
+        r.plain(&mut s.vals.force[..np])?;
+        r.plain(&mut s.vals.wall_hist[..nwp * hl])?;
+        r.plain(&mut s.vals.wall_force[..nwp])?;
+        r.plain(&mut s.vals.wall_total[..nw])?;
+        r.plain(&mut s.wpairs.pairs[..nwp])?;
+        r.plain(&mut s.walls[..nw])?;
+        r.plain(&mut s.wall_ref[..nw])?;
+        r.plain(&mut s.scratch.acc[..n])?;
+        r.plain(&mut s.scratch.acc_w[..n])?;
+        Ok(())
+    }
+}
