@@ -15,7 +15,7 @@ use super::{ContactModel, Scene, StepParams, StepStats};
 use crate::arena::Plain;
 use crate::cell::Cell;
 use crate::contact::{Frictionless, LinearCoulomb};
-use crate::geom::{Mat2, Real, Vec2};
+use crate::geom::{Mat2, Vec2};
 use crate::integrate::{Damping, Integrator};
 use crate::status::{Result, Status};
 
