@@ -3,6 +3,7 @@
 //! Figs. 2 and 3), drawn with plotters into SVG.
 
 use crate::experiment::Outcome;
+use crate::scene_file::SceneFile;
 use crate::snapshot::Analysis;
 use plotters::prelude::*;
 use std::path::Path;
@@ -15,7 +16,7 @@ fn e<E: std::fmt::Debug>(x: E) -> String {
 
 /// `(sigma22 - sigma11) / p0` and the volumetric strain against the
 /// vertical strain (in %), with the snapshot strains marked.
-pub fn stress_strain(o: &Outcome, path: &Path) -> DrawResult {
+pub fn stress_strain(o: &Outcome, sf: &SceneFile, path: &Path) -> DrawResult {
     let root = SVGBackend::new(path, (900, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
     let (top, bottom) = root.split_vertically(560);
@@ -48,8 +49,8 @@ pub fn stress_strain(o: &Outcome, path: &Path) -> DrawResult {
         .map_err(e)?
         .label("deviator stress")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-    for a in &o.snapshots {
-        let x = 100.0 * a.start.strain;
+    for s in &sf.snapshots.strains {
+        let x = 100.0 * s;
         c.draw_series(std::iter::once(PathElement::new(
             vec![(x, ymin), (x, ymax)],
             RED.mix(0.6),

@@ -40,8 +40,9 @@ pub struct Outcome {
     pub p0: Real,
     /// One record per increment.
     pub series: Vec<IncrementRecord>,
-    /// The snapshots' analyses.
-    pub snapshots: Vec<Analysis>,
+    /// Summary lines of the snapshots (their files are written as they
+    /// finish).
+    pub snapshot_lines: Vec<String>,
     /// Total steps.
     pub steps: u64,
 }
@@ -116,8 +117,12 @@ fn set_damping(
     scene.set_params(p).map_err(err("parameters"))
 }
 
-/// Runs the whole experiment.
-pub fn run(sf: &SceneFile, obs: &mut dyn Observer) -> Result<Outcome, String> {
+/// Runs the whole experiment (or up to `ctl.stop_after`: `None`).
+pub fn run(
+    sf: &SceneFile,
+    obs: &mut dyn Observer,
+    ctl: &mut Control,
+) -> Result<Option<Outcome>, String> {
     let (mut scene, d50) = prepare(sf)?;
     let dt_critical = scene.critical_time_step();
     let dt = sf.integration.dt_fraction * dt_critical;
@@ -242,90 +247,189 @@ pub fn run(sf: &SceneFile, obs: &mut dyn Observer) -> Result<Outcome, String> {
     ));
 
     // 3. Biaxial compression with snapshots.
-    let l = &sf.loading;
-    let program = Biaxial {
-        increment: l.increment,
-        apply_steps: l.apply_steps,
-        servo,
-        equilibrium: eq,
+    let run =
+        BiaxialRun::start(&scene, biaxial_program(sf, servo, eq)).map_err(err("biaxial start"))?;
+    // The state at strain 0 starts any snapshot programmed there.
+    let open = snapshot_windows(sf)
+        .iter()
+        .map(|&(a, _)| (a == 0).then(|| State::capture(&scene, 0.0)))
+        .collect();
+    let loading = Loading {
+        scene,
+        run,
+        dt,
+        dt_critical,
+        d50,
+        compacted,
+        held,
+        series: Vec::new(),
+        snapshot_lines: Vec::new(),
+        steps,
     };
-    let mut run = BiaxialRun::start(&scene, program).map_err(err("biaxial start"))?;
-    let total = (l.final_strain / l.increment).round() as u64;
-    let per = |s: Real| (s / l.increment).round() as u64;
-    let snaps: Vec<(u64, u64)> = sf
-        .snapshots
+    load(sf, loading, open, obs, ctl)
+}
+
+/// The biaxial program of a scene file.
+fn biaxial_program(sf: &SceneFile, servo: Servo, equilibrium: Equilibrium) -> Biaxial {
+    Biaxial {
+        increment: sf.loading.increment,
+        apply_steps: sf.loading.apply_steps,
+        servo,
+        equilibrium,
+    }
+}
+
+/// `(start, end)` increments of every snapshot.
+fn snapshot_windows(sf: &SceneFile) -> Vec<(u64, u64)> {
+    let inc = sf.loading.increment;
+    let per = |s: Real| (s / inc).round() as u64;
+    sf.snapshots
         .strains
         .iter()
         .map(|&s| (per(s), per(s) + per(sf.snapshots.interval).max(1)))
-        .collect();
-    let mut open: Vec<Option<State>> = vec![None; snaps.len()];
-    let mut analyses = Vec::new();
-    let mut series = Vec::with_capacity(total as usize);
-    let capture = |k: u64,
-                   scene: &Scene,
-                   open: &mut Vec<Option<State>>,
-                   analyses: &mut Vec<Analysis>|
-     -> Result<(), String> {
-        for (i, &(a, b)) in snaps.iter().enumerate() {
-            let strain = run_strain(k, l.increment);
-            if k == a {
-                open[i] = Some(State::capture(scene, strain));
-            }
-            if k == b {
-                let start = open[i].take().ok_or("snapshot start missing")?;
-                let end = State::capture(scene, strain);
-                let s = &sf.snapshots;
-                analyses.push(analyse(
-                    &start,
-                    &end,
-                    s.beta_degrees,
-                    s.rigid_fraction,
-                    s.fast_fraction,
-                )?);
-            }
-        }
-        Ok(())
-    };
-    capture(0, &scene, &mut open, &mut analyses)?;
+        .collect()
+}
+
+/// A run part-way through its loading: everything a checkpoint holds.
+pub struct Loading {
+    /// The scene.
+    pub scene: Scene<'static>,
+    /// The biaxial test's reference state and progress.
+    pub run: BiaxialRun,
+    /// Time step.
+    pub dt: Real,
+    /// Critical step.
+    pub dt_critical: Real,
+    /// Sample D50.
+    pub d50: Real,
+    /// After compaction.
+    pub compacted: CompactionReport,
+    /// After friction was restored.
+    pub held: CompactionReport,
+    /// Records so far.
+    pub series: Vec<IncrementRecord>,
+    /// Summary lines of the snapshots written so far.
+    pub snapshot_lines: Vec<String>,
+    /// Steps so far.
+    pub steps: u64,
+}
+
+/// What the caller controls of the loading: snapshot output, checkpoints
+/// and an early stop.
+pub struct Control<'c> {
+    /// Called with each finished snapshot (writes its files); returns the
+    /// summary lines to keep.
+    pub on_snapshot: &'c mut dyn FnMut(&Analysis) -> Result<Vec<String>, String>,
+    /// Called with each checkpoint's bytes.
+    pub on_checkpoint: &'c mut dyn FnMut(&[u8]) -> Result<(), String>,
+    /// Write a checkpoint every this many increments (0: never), at the
+    /// first increment after it where no snapshot interval is open.
+    pub checkpoint_every: u64,
+    /// Stop (with a checkpoint) after this increment.
+    pub stop_after: Option<u64>,
+}
+
+/// Continues the loading of `l` to the final strain (or the stop), with
+/// the snapshot starts `open` already captured.
+pub fn load(
+    sf: &SceneFile,
+    mut l: Loading,
+    mut open: Vec<Option<State>>,
+    obs: &mut dyn Observer,
+    ctl: &mut Control,
+) -> Result<Option<Outcome>, String> {
+    let inc = sf.loading.increment;
+    let total = (sf.loading.final_strain / inc).round() as u64;
+    let windows = snapshot_windows(sf);
     obs.phase("biaxial compression", total);
-    for k in 1..=total {
-        let rec = run
-            .increment(&mut scene, dt)
+    let mut since = 0u64;
+    while l.run.done < total {
+        let rec = l
+            .run
+            .increment(&mut l.scene, l.dt)
             .map_err(err("biaxial increment"))?;
-        steps += rec.steps;
+        l.steps += rec.steps;
+        let k = rec.index;
         let s = rec.stress;
         obs.tick(
             k,
             &format!(
                 "strain {:.3} %, q/p0 = {:.3}, {} steps{}",
                 100.0 * rec.strain_vertical,
-                (s[(0, 0)] - s[(1, 1)]) / run.p0,
+                (s[(0, 0)] - s[(1, 1)]) / l.run.p0,
                 rec.steps,
                 if rec.converged { "" } else { ", not converged" }
             ),
         );
-        series.push(rec);
-        capture(k, &scene, &mut open, &mut analyses)?;
+        l.series.push(rec);
+        let strain = k as Real * inc;
+        for (i, &(a, b)) in windows.iter().enumerate() {
+            if k == a {
+                open[i] = Some(State::capture(&l.scene, strain));
+            }
+            if k == b {
+                let start = open[i].take().ok_or("snapshot start missing")?;
+                let end = State::capture(&l.scene, strain);
+                let sn = &sf.snapshots;
+                let an = analyse(
+                    &start,
+                    &end,
+                    sn.beta_degrees,
+                    sn.rigid_fraction,
+                    sn.fast_fraction,
+                )?;
+                let lines = (ctl.on_snapshot)(&an)?;
+                l.snapshot_lines.extend(lines);
+            }
+        }
+        since += 1;
+        let stop = ctl.stop_after == Some(k);
+        let none_open = open.iter().all(Option::is_none);
+        if none_open && ((ctl.checkpoint_every > 0 && since >= ctl.checkpoint_every) || stop) {
+            (ctl.on_checkpoint)(&crate::checkpoint::encode(&l)?)?;
+            since = 0;
+        }
+        if stop {
+            if !none_open {
+                return Err(format!(
+                    "cannot stop after increment {k}: a snapshot interval is open there"
+                ));
+            }
+            obs.finish(&format!("stopped after increment {k} with a checkpoint"));
+            return Ok(None);
+        }
     }
-    let unconverged = series.iter().filter(|r| !r.converged).count();
+    let unconverged = l.series.iter().filter(|r| !r.converged).count();
     obs.finish(&format!(
         "{total} increments to {:.3} % ({unconverged} reached the step cap)",
-        100.0 * l.final_strain
+        100.0 * sf.loading.final_strain
     ));
-    analyses.sort_by(|a, b| a.start.strain.total_cmp(&b.start.strain));
-    Ok(Outcome {
-        dt,
-        dt_critical,
-        d50,
-        compacted,
-        held,
-        p0: run.p0,
-        series,
-        snapshots: analyses,
-        steps,
-    })
+    Ok(Some(Outcome {
+        dt: l.dt,
+        dt_critical: l.dt_critical,
+        d50: l.d50,
+        compacted: l.compacted,
+        held: l.held,
+        p0: l.run.p0,
+        series: l.series,
+        snapshot_lines: l.snapshot_lines,
+        steps: l.steps,
+    }))
 }
 
-fn run_strain(k: u64, increment: Real) -> Real {
-    k as Real * increment
+/// Rebuilds a [`Loading`] from a checkpoint of the scene file's run.
+pub fn resume(sf: &SceneFile, bytes: &[u8]) -> Result<Loading, String> {
+    let (scene, _) = prepare(sf)?;
+    let servo = Servo {
+        gain: sf.loading.servo_gain,
+        ..Servo::default()
+    };
+    let eq = Equilibrium {
+        unbalanced_ratio: sf.equilibrium.unbalanced_ratio,
+        stress_tolerance: sf.equilibrium.stress_tolerance,
+        min_steps: sf.equilibrium.min_steps,
+        max_steps: sf.equilibrium.max_steps,
+    };
+    let program = biaxial_program(sf, servo, eq);
+    crate::checkpoint::decode(bytes, scene, program)
 }

@@ -6,6 +6,7 @@
 //! ```
 
 mod charts;
+mod checkpoint;
 mod dump;
 mod experiment;
 mod host;
@@ -23,10 +24,16 @@ use std::time::Instant;
 
 const USAGE: &str = "usage:
   dem2d run [SCENE.toml] [--quick] [--out DIR] [--force] [--quiet]
+            [--checkpoint-every N] [--stop-after K]
       Prepares, compacts and compresses the sample of the scene file (the
       seeds' 4008-disk scene by default; --quick: 1000 disks) and writes the
       series, snapshots, charts, maps and VTK files into the output folder.
-      An existing output folder is only reused with --force.
+      An existing output folder is only reused with --force. A checkpoint
+      (DIR/checkpoint.bin) is written every N increments (default 100; 0:
+      never); --stop-after K stops after increment K with a checkpoint.
+  dem2d run --resume DIR [--stop-after K] [--quiet]
+      Continues the run in DIR from its checkpoint, bit for bit as if it had
+      not stopped.
   dem2d scene [--quick]
       Prints the default scene file (every field, with its default).
   dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG] [--force]
@@ -104,9 +111,19 @@ fn real_main(args: &[String]) -> Result<(), String> {
     let (mut quick, mut force, mut quiet) = (false, false, false);
     let mut out: Option<PathBuf> = None;
     let mut beta: Option<f64> = None;
+    let mut every: u64 = 100;
+    let mut stop_after: Option<u64> = None;
+    let mut resume: Option<PathBuf> = None;
+    let count = |v: Option<&String>, what: &str| -> Result<u64, String> {
+        let v = v.ok_or(format!("{what} needs a count"))?;
+        v.parse().map_err(|_| format!("{what} {v}: not a count"))
+    };
     let mut files: Vec<PathBuf> = Vec::new();
     while let Some(a) = it.next() {
         match a.as_str() {
+            "--checkpoint-every" => every = count(it.next(), "--checkpoint-every")?,
+            "--stop-after" => stop_after = Some(count(it.next(), "--stop-after")?),
+            "--resume" => resume = Some(it.next().ok_or("--resume needs a folder")?.into()),
             "--beta" => {
                 let v = it.next().ok_or("--beta needs an angle in degrees")?;
                 beta = Some(v.parse().map_err(|_| format!("--beta {v}: not a number"))?);
@@ -123,6 +140,15 @@ fn real_main(args: &[String]) -> Result<(), String> {
         let dir = out.unwrap_or_else(|| PathBuf::from("dem2d-analysis"));
         let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
         return analyse_dumps(&refs, &dir, beta.unwrap_or(52.0), force, quiet);
+    }
+    if let Some(dir) = resume {
+        if !files.is_empty() || quick || out.is_some() {
+            return Err(
+                "--resume takes the scene from its folder; give no scene file, --quick or --out"
+                    .into(),
+            );
+        }
+        return resume_run(&dir, stop_after, quiet);
     }
     if files.len() > 1 {
         return Err(format!("more than one scene file\n{USAGE}"));
@@ -144,7 +170,7 @@ fn real_main(args: &[String]) -> Result<(), String> {
             if let Some(o) = out {
                 sf.output = o.display().to_string();
             }
-            run(&sf, force, quiet)
+            run(&sf, force, quiet, every, stop_after)
         }
         "scene" => {
             print!("{}", sf.to_toml());
@@ -173,51 +199,166 @@ fn prepare_output(dir: &Path, force: bool) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))
 }
 
-fn run(sf: &SceneFile, force: bool, quiet: bool) -> Result<(), String> {
-    let dir = PathBuf::from(&sf.output);
-    prepare_output(&dir, force)?;
-    let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
-    output::write(&dir, "scene.toml", &sf.to_toml()).map_err(io)?;
-    let t0 = Instant::now();
-    if !quiet {
-        println!(
-            "dem2d {}: {} disks ({}-{} D50), kn = {:e}, kt = {:e}, mu = {}, output in {}",
-            env!("CARGO_PKG_VERSION"),
-            sf.particles.count,
-            sf.particles.d_min,
-            sf.particles.d_max,
-            sf.contact.kn,
-            sf.contact.kt,
-            sf.contact.mu,
-            dir.display()
-        );
+fn banner(sf: &SceneFile, dir: &Path) {
+    println!(
+        "dem2d {}: {} disks ({}-{} D50), kn = {:e}, kt = {:e}, mu = {}, output in {}",
+        env!("CARGO_PKG_VERSION"),
+        sf.particles.count,
+        sf.particles.d_min,
+        sf.particles.d_max,
+        sf.contact.kn,
+        sf.contact.kt,
+        sf.contact.mu,
+        dir.display()
+    );
+}
+
+/// Snapshot files as they finish, checkpoints, the early stop.
+fn control<'c>(
+    on_snapshot: &'c mut dyn FnMut(&snapshot::Analysis) -> Result<Vec<String>, String>,
+    on_checkpoint: &'c mut dyn FnMut(&[u8]) -> Result<(), String>,
+    every: u64,
+    stop_after: Option<u64>,
+) -> experiment::Control<'c> {
+    experiment::Control {
+        on_snapshot,
+        on_checkpoint,
+        checkpoint_every: every,
+        stop_after,
     }
-    let mut bar = Bar {
-        bar: None,
-        quiet,
-        t0,
-    };
-    let o = experiment::run(sf, &mut bar)?;
-    let wall = t0.elapsed().as_secs_f64();
-    output::write(&dir, "series.csv", &output::series_csv(&o)).map_err(io)?;
-    charts::stress_strain(&o, &dir.join("stress_strain.svg"))?;
-    for a in &o.snapshots {
+}
+
+fn snapshot_writer<'a>(
+    dir: &'a Path,
+    sf: &'a SceneFile,
+) -> impl FnMut(&snapshot::Analysis) -> Result<Vec<String>, String> + 'a {
+    move |a| {
         let name = format!("snapshot_{:.4}pct", 100.0 * a.start.strain);
         let sd = dir.join(&name);
-        std::fs::create_dir_all(&sd).map_err(io)?;
+        std::fs::create_dir_all(&sd).map_err(|e| format!("{}: {e}", sd.display()))?;
         let strain = format!(
             "strain {:.3} % to {:.3} %",
             100.0 * a.start.strain,
             100.0 * a.end_strain
         );
         write_snapshot(&sd, a, sf.snapshots.beta_degrees, &strain)?;
+        Ok(snapshot_lines(a))
     }
+}
+
+fn checkpoint_writer(dir: &Path) -> impl FnMut(&[u8]) -> Result<(), String> + '_ {
+    move |bytes| {
+        // Written beside and renamed: a crash never leaves half a checkpoint.
+        let tmp = dir.join("checkpoint.bin.tmp");
+        std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
+        std::fs::rename(&tmp, dir.join("checkpoint.bin")).map_err(|e| format!("checkpoint: {e}"))
+    }
+}
+
+fn run(
+    sf: &SceneFile,
+    force: bool,
+    quiet: bool,
+    every: u64,
+    stop_after: Option<u64>,
+) -> Result<(), String> {
+    let dir = PathBuf::from(&sf.output);
+    prepare_output(&dir, force)?;
+    let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
+    output::write(&dir, "scene.toml", &sf.to_toml()).map_err(io)?;
+    let t0 = Instant::now();
+    if !quiet {
+        banner(sf, &dir);
+    }
+    let mut bar = Bar {
+        bar: None,
+        quiet,
+        t0,
+    };
+    let mut snap = snapshot_writer(&dir, sf);
+    let mut ckpt = checkpoint_writer(&dir);
+    let mut ctl = control(&mut snap, &mut ckpt, every, stop_after);
+    let o = experiment::run(sf, &mut bar, &mut ctl)?;
+    finish(sf, &dir, o, t0, quiet)
+}
+
+fn resume_run(dir: &Path, stop_after: Option<u64>, quiet: bool) -> Result<(), String> {
+    let text = std::fs::read_to_string(dir.join("scene.toml"))
+        .map_err(|e| format!("{}: {e}", dir.join("scene.toml").display()))?;
+    let sf = SceneFile::parse(&text)?;
+    let bytes = std::fs::read(dir.join("checkpoint.bin"))
+        .map_err(|e| format!("{}: {e}", dir.join("checkpoint.bin").display()))?;
+    let t0 = Instant::now();
+    let l = experiment::resume(&sf, &bytes)?;
+    if !quiet {
+        banner(&sf, dir);
+        println!("resuming after increment {}", l.run.done);
+    }
+    let mut bar = Bar {
+        bar: None,
+        quiet,
+        t0,
+    };
+    let mut snap = snapshot_writer(dir, &sf);
+    let mut ckpt = checkpoint_writer(dir);
+    let mut ctl = control(&mut snap, &mut ckpt, 100, stop_after);
+    let open = vec![None; sf.snapshots.strains.len()];
+    let o = experiment::load(&sf, l, open, &mut bar, &mut ctl)?;
+    finish(&sf, dir, o, t0, quiet)
+}
+
+fn finish(
+    sf: &SceneFile,
+    dir: &Path,
+    o: Option<Outcome>,
+    t0: Instant,
+    quiet: bool,
+) -> Result<(), String> {
+    let Some(o) = o else {
+        if !quiet {
+            println!(
+                "checkpoint in {}; continue with: dem2d run --resume {}",
+                dir.display(),
+                dir.display()
+            );
+        }
+        return Ok(());
+    };
+    let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
+    let wall = t0.elapsed().as_secs_f64();
+    output::write(dir, "series.csv", &output::series_csv(&o)).map_err(io)?;
+    charts::stress_strain(&o, sf, &dir.join("stress_strain.svg"))?;
     let summary = summary(sf, &o, wall);
-    output::write(&dir, "summary.txt", &summary).map_err(io)?;
+    output::write(dir, "summary.txt", &summary).map_err(io)?;
     if !quiet {
         print!("{summary}");
     }
     Ok(())
+}
+
+fn snapshot_lines(a: &snapshot::Analysis) -> Vec<String> {
+    let [nodes, edges, cells, rattlers] = a.counts;
+    let mut v = vec![format!(
+        "snapshot {:.3} % to {:.3} %: {} load-bearing particles ({} rattlers), {} contacts, {} void cells",
+        100.0 * a.start.strain,
+        100.0 * a.end_strain,
+        nodes,
+        rattlers,
+        edges,
+        cells
+    )];
+    let l = a.mean_gradient;
+    v.push(format!(
+        "    mean displacement gradient [[{:.3e}, {:.3e}], [{:.3e}, {:.3e}]]",
+        l[(0, 0)],
+        l[(0, 1)],
+        l[(1, 0)],
+        l[(1, 1)]
+    ));
+    for (k, val) in &a.structures {
+        v.push(format!("    {k} = {val:.4}"));
+    }
+    v
 }
 
 /// The tables, VTK files and maps of one analysis into `sd`.
@@ -329,30 +470,8 @@ fn summary(sf: &SceneFile, o: &Outcome, wall: f64) -> String {
             o.series.iter().filter(|r| !r.converged).count()
         );
     }
-    for a in &o.snapshots {
-        let [nodes, edges, cells, rattlers] = a.counts;
-        let _ = writeln!(
-            s,
-            "snapshot {:.3} % to {:.3} %: {} load-bearing particles ({} rattlers), {} contacts, {} void cells",
-            100.0 * a.start.strain,
-            100.0 * a.end_strain,
-            nodes,
-            rattlers,
-            edges,
-            cells
-        );
-        let l = a.mean_gradient;
-        let _ = writeln!(
-            s,
-            "    mean displacement gradient [[{:.3e}, {:.3e}], [{:.3e}, {:.3e}]]",
-            l[(0, 0)],
-            l[(0, 1)],
-            l[(1, 0)],
-            l[(1, 1)]
-        );
-        for (k, v) in &a.structures {
-            let _ = writeln!(s, "    {k} = {v:.4}");
-        }
+    for line in &o.snapshot_lines {
+        let _ = writeln!(s, "{line}");
     }
     let _ = writeln!(s, "{} steps in {:.1} s", o.steps, wall);
     s

@@ -227,3 +227,71 @@ fn the_default_scene_prints_and_parses_back() {
     assert!(String::from_utf8_lossy(&r.stderr).contains("exists and is not empty"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_resumed_run_matches_an_uninterrupted_one_bit_for_bit() {
+    let dir = tmp("resume");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(&scene, TINY).unwrap();
+    let whole = dir.join("whole");
+    let part = dir.join("part");
+    let run = |args: &[&str]| dem2d().args(args).output().unwrap();
+    let sc = scene.to_str().unwrap();
+    assert!(
+        run(&["run", sc, "--quiet", "--out", whole.to_str().unwrap()])
+            .status
+            .success()
+    );
+    // A stop inside a snapshot interval is refused (the interval would be
+    // lost), then a stop after it works.
+    let o = run(&[
+        "run",
+        sc,
+        "--quiet",
+        "--out",
+        part.to_str().unwrap(),
+        "--stop-after",
+        "2",
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("snapshot interval is open"));
+    let o = run(&[
+        "run",
+        sc,
+        "--quiet",
+        "--force",
+        "--out",
+        part.to_str().unwrap(),
+        "--stop-after",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(part.join("checkpoint.bin").exists());
+    assert!(!part.join("series.csv").exists());
+    // Two legs: to 6, then to the end.
+    let p = part.to_str().unwrap();
+    assert!(run(&["run", "--resume", p, "--quiet", "--stop-after", "6"])
+        .status
+        .success());
+    let o = run(&["run", "--resume", p, "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in [
+        "series.csv",
+        "snapshot_0.0020pct/cells.csv",
+        "snapshot_0.0020pct/particles.csv",
+    ] {
+        let a = std::fs::read(whole.join(f)).unwrap();
+        let b = std::fs::read(part.join(f)).unwrap();
+        assert!(a == b, "{f} differs after the restart");
+    }
+    // A damaged checkpoint is refused by name.
+    let ck = part.join("checkpoint.bin");
+    let mut bytes = std::fs::read(&ck).unwrap();
+    let mid = bytes.len() / 2;
+    bytes[mid] ^= 1;
+    std::fs::write(&ck, bytes).unwrap();
+    let o = run(&["run", "--resume", p, "--quiet"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("checksum"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

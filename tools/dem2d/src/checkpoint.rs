@@ -1,0 +1,207 @@
+//! The run's checkpoint file: the scene's own checkpoint (versioned and
+//! checksummed by the kernel) wrapped with the loading's progress, the
+//! records so far and the summary lines, under a checksum of its own.
+
+use crate::experiment::Loading;
+use dem2d::geom::{Mat2, Real};
+use dem2d::protocol::{Biaxial, BiaxialRun, CompactionReport, IncrementRecord};
+use dem2d::scene::Scene;
+
+const MAGIC: &[u8; 8] = b"DEM2DRUN";
+const VERSION: u32 = 1;
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+struct W(Vec<u8>);
+
+impl W {
+    fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f(&mut self, v: Real) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn m(&mut self, m: &Mat2) {
+        m.iter().for_each(|v| self.f(*v));
+    }
+    fn bytes(&mut self, b: &[u8]) {
+        self.u64(b.len() as u64);
+        self.0.extend_from_slice(b);
+    }
+    fn report(&mut self, r: &CompactionReport) {
+        self.u64(r.steps);
+        for v in [r.pressure, r.void_ratio, r.unbalanced_ratio, r.coordination] {
+            self.f(v);
+        }
+        self.u64(r.converged as u64);
+    }
+}
+
+struct R<'b>(&'b [u8], usize);
+
+impl R<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+        let b = self
+            .0
+            .get(self.1..self.1 + n)
+            .ok_or("checkpoint: truncated")?;
+        self.1 += n;
+        Ok(b)
+    }
+    fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
+    }
+    fn f(&mut self) -> Result<Real, String> {
+        Ok(Real::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
+    }
+    fn m(&mut self) -> Result<Mat2, String> {
+        let mut m = Mat2::zeros();
+        for v in m.iter_mut() {
+            *v = self.f()?;
+        }
+        Ok(m)
+    }
+    fn bytes(&mut self) -> Result<&[u8], String> {
+        let n = self.u64()? as usize;
+        self.take(n)
+    }
+    fn report(&mut self) -> Result<CompactionReport, String> {
+        Ok(CompactionReport {
+            steps: self.u64()?,
+            pressure: self.f()?,
+            void_ratio: self.f()?,
+            unbalanced_ratio: self.f()?,
+            coordination: self.f()?,
+            converged: self.u64()? != 0,
+        })
+    }
+}
+
+/// The checkpoint of a run part-way through its loading.
+pub fn encode(l: &Loading) -> Result<Vec<u8>, String> {
+    let mut scene = vec![0u8; l.scene.checkpoint_size()];
+    l.scene
+        .write_checkpoint(&mut scene)
+        .map_err(|e| format!("checkpoint: {}", e.as_str()))?;
+    let mut w = W(MAGIC.to_vec());
+    w.0.extend_from_slice(&VERSION.to_le_bytes());
+    w.bytes(&scene);
+    w.m(&l.run.h0);
+    w.f(l.run.sigma11);
+    w.f(l.run.p0);
+    w.u64(l.run.done);
+    for v in [l.dt, l.dt_critical, l.d50] {
+        w.f(v);
+    }
+    w.report(&l.compacted);
+    w.report(&l.held);
+    w.u64(l.steps);
+    w.u64(l.series.len() as u64);
+    for r in &l.series {
+        w.u64(r.index);
+        for v in [r.strain_vertical, r.strain_horizontal, r.strain_volumetric] {
+            w.f(v);
+        }
+        w.m(&r.stress);
+        w.u64(r.steps);
+        for v in [
+            r.unbalanced_ratio,
+            r.coordination,
+            r.kinetic_energy,
+            r.lateral_error,
+        ] {
+            w.f(v);
+        }
+        w.u64(r.converged as u64);
+    }
+    w.u64(l.snapshot_lines.len() as u64);
+    for s in &l.snapshot_lines {
+        w.bytes(s.as_bytes());
+    }
+    let sum = fnv1a(&w.0);
+    w.u64(sum);
+    Ok(w.0)
+}
+
+/// Reads a checkpoint into `scene` (a fresh scene of the same scene file)
+/// and the loading's progress.
+pub fn decode(
+    bytes: &[u8],
+    mut scene: Scene<'static>,
+    program: Biaxial,
+) -> Result<Loading, String> {
+    if bytes.len() < 20 || &bytes[..8] != MAGIC {
+        return Err("checkpoint: not a dem2d run checkpoint".into());
+    }
+    let (body, tail) = bytes.split_at(bytes.len() - 8);
+    if fnv1a(body) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
+        return Err("checkpoint: checksum mismatch (damaged file)".into());
+    }
+    let mut r = R(body, 8);
+    let v = u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes"));
+    if v != VERSION {
+        return Err(format!(
+            "checkpoint: format version {v}, this build reads {VERSION}"
+        ));
+    }
+    scene.restore_checkpoint(r.bytes()?).map_err(|e| {
+        format!(
+            "checkpoint: the scene does not match the scene file ({})",
+            e.as_str()
+        )
+    })?;
+    let run = BiaxialRun {
+        program,
+        h0: r.m()?,
+        sigma11: r.f()?,
+        p0: r.f()?,
+        done: r.u64()?,
+    };
+    let (dt, dt_critical, d50) = (r.f()?, r.f()?, r.f()?);
+    let compacted = r.report()?;
+    let held = r.report()?;
+    let steps = r.u64()?;
+    let n = r.u64()? as usize;
+    let mut series = Vec::with_capacity(n.min(1 << 20));
+    for _ in 0..n {
+        series.push(IncrementRecord {
+            index: r.u64()?,
+            strain_vertical: r.f()?,
+            strain_horizontal: r.f()?,
+            strain_volumetric: r.f()?,
+            stress: r.m()?,
+            steps: r.u64()?,
+            unbalanced_ratio: r.f()?,
+            coordination: r.f()?,
+            kinetic_energy: r.f()?,
+            lateral_error: r.f()?,
+            converged: r.u64()? != 0,
+        });
+    }
+    let n = r.u64()? as usize;
+    let mut snapshot_lines = Vec::new();
+    for _ in 0..n {
+        snapshot_lines
+            .push(String::from_utf8(r.bytes()?.to_vec()).map_err(|_| "checkpoint: bad text")?);
+    }
+    Ok(Loading {
+        scene,
+        run,
+        dt,
+        dt_critical,
+        d50,
+        compacted,
+        held,
+        series,
+        snapshot_lines,
+        steps,
+    })
+}
