@@ -22,7 +22,7 @@
 //! cargo run --release --example lammps_compare -- [options]
 //!   --sizes 4000,16000,64000   disk counts
 //!   --repeats 3                alternating repeats (medians are reported)
-//!   --particle-steps 2e7       particle-steps per timed run (steps = this / n,
+//!   --particle-steps 3.2e7     particle-steps per timed run (steps = this / n,
 //!                              at least --min-steps)
 //!   --min-steps 500
 //!   --styles granular,hooke    LAMMPS pair styles to time (see below)
@@ -93,7 +93,7 @@ fn opts() -> Opts {
     let mut o = Opts {
         sizes: vec![4000, 16000, 64000],
         repeats: 3,
-        particle_steps: 2e7,
+        particle_steps: 3.2e7,
         min_steps: 500,
         styles: vec![Style::Granular, Style::Hooke],
         skin: 0.1,
