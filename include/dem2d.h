@@ -23,6 +23,15 @@
 // Patch version of the library, as in `Cargo.toml`.
 #define DEM2D_VERSION_PATCH 0
 
+// `dem2d_contact_law.kind`: linear normal spring-dashpot, no friction, no
+// history (`kt` and `mu` ignored).
+#define DEM2D_LAW_FRICTIONLESS 0
+
+// `dem2d_contact_law.kind`: linear normal spring-dashpot, linear
+// tangential spring, Coulomb limit; one history value per contact (the
+// tangential force).
+#define DEM2D_LAW_LINEAR_COULOMB 1
+
 // Outcome of an operation. `Ok` (0) is success; every other value is an
 // error. The Rust API never returns `Err(Status::Ok)`.
 enum dem2d_status
@@ -89,9 +98,132 @@ enum dem2d_status
 typedef int32_t dem2d_status;
 #endif // __cplusplus
 
-// An opaque simulation handle. Create with `dem2d_scene_new`, free with
+// An opaque simulation handle. Create with `dem2d_scene_new` (library
+// memory) or `dem2d_scene_init_in` (caller memory); release with
 // `dem2d_scene_free`.
 typedef struct dem2d_scene dem2d_scene;
+
+// A contact law and its parameters.
+typedef struct dem2d_contact_law {
+  // `DEM2D_LAW_FRICTIONLESS` or `DEM2D_LAW_LINEAR_COULOMB`.
+  int32_t kind;
+  // Normal stiffness (force / length, > 0).
+  double kn;
+  // Tangential stiffness (force / length, >= 0).
+  double kt;
+  // Friction coefficient (>= 0).
+  double mu;
+  // Normal damping ratio in `[0, 1)`.
+  double damping_ratio;
+} dem2d_contact_law;
+
+// The frame of one contact-force evaluation.
+typedef struct dem2d_frame {
+  // Cell matrix, row-major `{h11, h12, h21, h22}`; its columns are the
+  // cell vectors (length). The image of `j` under shift `n` sits at
+  // `x_j + h n`; unused (any finite value) when every shift is zero.
+  double h[4];
+  // Cell velocity gradient `L[p][q] = dv_p / dx_q`, row-major (1 / time);
+  // the relative velocity at a contact is `v_j - v_i + L b`. Zero for an
+  // open domain or when `v` holds full velocities.
+  double l[4];
+  // Step length (time, >= 0): tangential springs are incremented by the
+  // relative tangential velocity times `dt`; 0 evaluates without
+  // incrementing.
+  double dt;
+  // Largest allowed overlap as a fraction of the smaller radius (> 0;
+  // 0.5 is the scene's default). A larger overlap is refused with
+  // `DEM2D_STATUS_OVERLAP_TOO_LARGE`.
+  double max_overlap_fraction;
+} dem2d_frame;
+
+// A read-only array lent by the caller: `len` doubles at `data`.
+// `{NULL, 0}` is the empty array; `{NULL, n > 0}` is refused with
+// `DEM2D_STATUS_NULL_POINTER`.
+typedef struct dem2d_slice_f64 {
+  // First element (8-byte aligned), or NULL when `len` is 0.
+  const double *data;
+  // Number of doubles.
+  size_t len;
+} dem2d_slice_f64;
+
+// The particles a contact-force evaluation reads; `n = radius.len`.
+typedef struct dem2d_bodies {
+  // Positions `x0, y0, x1, y1, ...` (`2 n`, length).
+  struct dem2d_slice_f64 x;
+  // Velocities `vx0, vy0, ...` (`2 n`, length / time): the motion that
+  // increments the tangential springs and is seen by the dashpots.
+  struct dem2d_slice_f64 v;
+  // Spins, counter-clockwise positive (`n`, 1 / time).
+  struct dem2d_slice_f64 omega;
+  // Radii (`n`, length, > 0).
+  struct dem2d_slice_f64 radius;
+  // Inverse masses (`n`, 1 / mass, > 0).
+  struct dem2d_slice_f64 inv_mass;
+} dem2d_bodies;
+
+// A read-only array of `len` unsigned 32-bit integers.
+typedef struct dem2d_slice_u32 {
+  // First element, or NULL when `len` is 0.
+  const uint32_t *data;
+  // Number of integers.
+  size_t len;
+} dem2d_slice_u32;
+
+// A read-only array of `len` signed 32-bit integers.
+typedef struct dem2d_slice_i32 {
+  // First element, or NULL when `len` is 0.
+  const int32_t *data;
+  // Number of integers.
+  size_t len;
+} dem2d_slice_i32;
+
+// A half pair list (each pair once): `np = pairs.len / 2`.
+typedef struct dem2d_pair_list {
+  // Particle indices `i0, j0, i1, j1, ...` (`2 np`, each `< n`).
+  struct dem2d_slice_u32 pairs;
+  // Image shifts `n0x, n0y, n1x, n1y, ...` (`2 np`), or empty when every
+  // shift is zero (an open domain, or ghost particles as in LAMMPS).
+  struct dem2d_slice_i32 shifts;
+} dem2d_pair_list;
+
+// A writable array lent by the caller: `len` doubles at `data`.
+typedef struct dem2d_slice_mut_f64 {
+  // First element (8-byte aligned), or NULL when `len` is 0.
+  double *data;
+  // Number of doubles.
+  size_t len;
+} dem2d_slice_mut_f64;
+
+// Sums over the contacts of one evaluation.
+typedef struct dem2d_force_stats {
+  // Touching contacts.
+  size_t contacts;
+  // Sum of the contact force magnitudes (force).
+  double force_sum;
+  // Largest overlap over the smaller radius.
+  double max_overlap_ratio;
+} dem2d_force_stats;
+
+// Parameters of the stateless integration kernels.
+typedef struct dem2d_integrate_params {
+  // 0 velocity Verlet, 1 symplectic Euler, 2 forward Euler.
+  int32_t integrator;
+  // Time step (time, > 0).
+  double dt;
+  // Gravity, added in `dem2d_integrate_kick` (length / time^2).
+  double gravity[2];
+  // Cell velocity gradient, row-major (1 / time): the drift maps
+  // `x' = o + (I + dt L)(x - o) + dt v` with `v` the fluctuating
+  // velocity. Zero for plain `x' = x + dt v`.
+  double l[4];
+  // The point `o` the cell deforms about (length).
+  double origin[2];
+  // Local (PFC) damping coefficient in `[0, 1)`.
+  double local_damping;
+  // Global viscous damping rate (1 / time, >= 0).
+  double viscous_damping;
+} dem2d_integrate_params;
 
 // Everything a scene is created with. Fill it with
 // `dem2d_scene_config_default` and change what differs.
@@ -152,6 +284,145 @@ typedef struct dem2d_step_stats {
   int32_t rebuilt;
 } dem2d_step_stats;
 
+// Analysis settings; fill with `dem2d_voidcell_options_default`.
+typedef struct dem2d_voidcell_options {
+  // A contact bears load when its normal force exceeds this (default 0).
+  double force_threshold;
+  // 0: contact points split the branch in proportion to the radii
+  // (default); 1: at the branch midpoint.
+  int32_t contact_point;
+  // 1 to include the particle spins in the contact-point form of the
+  // gradient (default 0).
+  int32_t contact_form_spins;
+  // Fraction of the cells, least deforming first, that are nearly rigid
+  // (default 0.2).
+  double rigid_fraction;
+  // Fraction for the valence of the least / most deforming cells
+  // (default 0.1).
+  double extreme_fraction;
+  // Fraction of the load-bearing particles listed as fastest rotating
+  // (default 0.1).
+  double fastest_fraction;
+  // Median diameter for cluster sizes; 0 computes it (default 0).
+  double d50;
+  // Slip angle `beta` of the slip filter (radians, default 0).
+  double slip_beta;
+  // Slip sense: +1 (`beta+`, default) or -1 (`beta-`).
+  int32_t slip_sense;
+} dem2d_voidcell_options;
+
+// What the analysis reads (`n = radii.len` particles,
+// `nc = pairs.len / 2` contacts).
+typedef struct dem2d_voidcell_input {
+  // Particle centres `x0, y0, x1, y1, ...` (`2 n`; need not lie inside
+  // the periodic cell).
+  struct dem2d_slice_f64 positions;
+  // Radii (`n`, > 0).
+  struct dem2d_slice_f64 radii;
+  // Contacts as index pairs `i0, j0, i1, j1, ...` (`2 nc`, either
+  // orientation, each pair and shift once).
+  struct dem2d_slice_u32 pairs;
+  // Image shift of each contact `n0x, n0y, ...` (`2 nc`; branch vector
+  // `x_j + h n - x_i`), or empty for all zero.
+  struct dem2d_slice_i32 shifts;
+  // Normal force of each contact (`nc`, compression positive): a contact
+  // bears load when its force exceeds the threshold.
+  struct dem2d_slice_f64 normal_forces;
+  // 1 for a periodic cell `h`, 0 for an open plane (shifts must be 0).
+  int32_t periodic;
+  // Cell matrix, row-major `{h11, h12, h21, h22}`, columns the cell
+  // vectors, `det h > 0` (periodic only; ignored otherwise).
+  double h[4];
+  // Velocity (or displacement) gradient of the cell, row-major
+  // (`dh/dt = L h`): the image of `j` under shift `n` moves by
+  // `u_j + L h n`. Zero in an open plane.
+  double cell_gradient[4];
+  // Velocity or displacement of each particle (`2 n`).
+  struct dem2d_slice_f64 motion;
+  // Spin or rotation increment of each particle (`n`,
+  // counter-clockwise positive).
+  struct dem2d_slice_f64 spins;
+} dem2d_voidcell_input;
+
+// A writable array of `len` unsigned 32-bit integers.
+typedef struct dem2d_slice_mut_u32 {
+  // First element, or NULL when `len` is 0.
+  uint32_t *data;
+  // Number of integers.
+  size_t len;
+} dem2d_slice_mut_u32;
+
+// Per-cell tables the caller lends, one row per void cell. Each may be
+// empty (`{NULL, 0}`: not wanted); a non-empty one must hold at least the
+// number of cells rows, or the call returns `DEM2D_STATUS_BUFFER_TOO_SMALL`
+// (with the number of cells in `*n_cells`).
+typedef struct dem2d_voidcell_cells {
+  // Cell areas `A_i > 0` (1 per cell).
+  struct dem2d_slice_mut_f64 area;
+  // Valences: half-edges on the cell's boundary walk (1 per cell).
+  struct dem2d_slice_mut_u32 valence;
+  // Centroids `x, y` (2 per cell), in the image of each cell's first
+  // corner (possibly outside the periodic cell).
+  struct dem2d_slice_mut_f64 centroid;
+  // Cell gradients `L_i`, vertex form, row-major `L11, L12, L21, L22`
+  // (4 per cell); `D_i` and `W_i` are its symmetric and skew parts.
+  struct dem2d_slice_mut_f64 gradient;
+  // `|D_i|`, Frobenius norm of the rate of deformation (1 per cell).
+  struct dem2d_slice_mut_f64 d_norm;
+  // Material spin `w_i = W_21 = (L21 - L12) / 2` (1 per cell).
+  struct dem2d_slice_mut_f64 material_spin;
+  // Slip filter `(L_i - L) : Phi(beta, sense) / (|L| |Phi|)` for the
+  // options' slip angle and sense (1 per cell); requires a non-zero mean
+  // gradient (`DEM2D_STATUS_INVALID_ARGUMENT` otherwise).
+  struct dem2d_slice_mut_f64 slip;
+} dem2d_voidcell_cells;
+
+// Assembly means, graph counts and structure statistics.
+typedef struct dem2d_voidcell_summary {
+  // Contacts given.
+  uint32_t contacts_in;
+  // Contacts whose force exceeds the threshold.
+  uint32_t bearing_contacts;
+  // Particles removed by the fewer-than-two-contacts rule.
+  uint32_t rattlers;
+  // Dropped floating clusters.
+  uint32_t floating_clusters;
+  // Particles in the dropped clusters.
+  uint32_t floating_particles;
+  // Nodes V of the kept graph.
+  uint32_t nodes;
+  // Edges E of the kept graph.
+  uint32_t edges;
+  // Void cells F (V - E + F = 0 on a torus, 1 in an open plane).
+  uint32_t cells;
+  // Total cell area (`det h` on a torus).
+  double area;
+  // Area-weighted mean gradient `L`, row-major.
+  double gradient[4];
+  // `|D|` of the mean gradient.
+  double d_norm;
+  // Material spin of the mean gradient.
+  double material_spin;
+  // Mean spin of the load-bearing particles.
+  double particle_spin;
+  // `D50` used for the cluster sizes.
+  double d50;
+  // Nearly rigid cells.
+  uint32_t rigid_cells;
+  // Nearly rigid clusters.
+  uint32_t clusters;
+  // Clusters whose cells all spin one way.
+  uint32_t uniform_clusters;
+  // Particles counted for `spin_match_fraction`.
+  uint32_t corner_particles;
+  // Fraction of those whose spin has their cluster's sign.
+  double spin_match_fraction;
+  // Mean valence of the least deforming cells.
+  double low_valence;
+  // Mean valence of the most deforming cells.
+  double high_valence;
+} dem2d_voidcell_summary;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -159,18 +430,194 @@ extern "C" {
 // Writes the library's version.
 //
 // Ownership: the three pointers are borrowed for the call only; none may
-// be NULL (`DEM2D_STATUS_NULL_POINTER`). Thread-safe.
+// be NULL (`DEM2D_STATUS_NULL_POINTER`; nothing is written then).
+// Thread-safe.
 //
 // # Safety
-// Every non-NULL pointer must be valid for the reads and writes this
-// documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// Every non-NULL pointer must be valid for writes of a `uint32_t` for the
+// duration of the call.
 dem2d_status dem2d_version(uint32_t *major, uint32_t *minor, uint32_t *patch);
 
 // A static, NUL-terminated description of a status code; unknown codes
 // give "unknown status". The string is owned by the library and valid
 // forever: do not free it. Thread-safe.
 const char *dem2d_status_str(int32_t status);
+
+// Number of history values per contact the law stores, into `*len` (0
+// frictionless, 1 linear Coulomb): the history array of
+// `dem2d_contact_forces` holds `len` values per pair.
+//
+// Ownership: both pointers are borrowed for the call; NULL gives
+// `DEM2D_STATUS_NULL_POINTER`. Invalid parameters give their codes.
+// Thread-safe.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_contact_law_history_len(const struct dem2d_contact_law *law, size_t *len);
+
+// Contact forces of a caller pair list, added into the caller's force and
+// torque arrays (zero them first for a fresh evaluation).
+//
+// For pair `p = (i, j)` with shift `n`: branch `b = x_j + h n - x_i`,
+// normal `b / |b|` from `i` to `j`, tangent its +90 degree rotation. The
+// force on `j` is `fn * normal + ft * tangent`, on `i` its opposite;
+// torques use the lever arms `r - overlap / 2`. Dashpots see the given
+// velocities `v` (for velocity Verlet in a host code, its half-step
+// velocity, as LAMMPS does).
+//
+// Arrays (`n = bodies.radius.len`, `np = pairs.pairs.len / 2`,
+// `hl` from `dem2d_contact_law_history_len`):
+// - `history` (`np * hl`, in and out): the law's history of each pair,
+//   zeros for a new contact; updated in place, zeroed for open pairs. The
+//   caller keeps it with its pair list (and must carry values over when
+//   it rebuilds the list).
+// - `pair_force` (`2 np`, out): `fn, ft` of each pair (zeros when open).
+// - `force` (`2 n`, in and out), `torque` (`n`, in and out): accumulated.
+// - `stats` (may be NULL): the evaluation's sums.
+//
+// Errors (nothing written): NULL pointers, wrong lengths
+// (`DEM2D_STATUS_LENGTH_MISMATCH`), indices `>= n`
+// (`INDEX_OUT_OF_RANGE`), `i == j` with a zero shift (`SELF_CONTACT`),
+// NaN or infinity in any input (`NON_FINITE_INPUT`), radii or inverse
+// masses `<= 0` (`NON_POSITIVE_VALUE`), `dt < 0` or a bad law
+// (`INVALID_ARGUMENT`), an output overlapping another array
+// (`INVALID_ARGUMENT`), an overlap beyond the limit
+// (`OVERLAP_TOO_LARGE`).
+//
+// Ownership: every pointer, including those inside the structs, is
+// borrowed for the call only; the caller allocates and frees everything.
+// Thread-safe (no global state) as long as two calls do not write the
+// same arrays.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_contact_forces(const struct dem2d_contact_law *law,
+                                  const struct dem2d_frame *frame,
+                                  const struct dem2d_bodies *bodies,
+                                  const struct dem2d_pair_list *pairs,
+                                  struct dem2d_slice_mut_f64 history,
+                                  struct dem2d_slice_mut_f64 pair_force,
+                                  struct dem2d_slice_mut_f64 force,
+                                  struct dem2d_slice_mut_f64 torque,
+                                  struct dem2d_force_stats *stats);
+
+// First half of a step over the caller's arrays (`n = inv_mass.len`):
+// with `a = force * inv_mass` and `alpha = torque * inv_inertia` from the
+// forces of the previous `dem2d_integrate_kick`,
+// `v_d = v + c dt a`, `x' = o + (I + dt L)(x - o) + dt v_d`,
+// `theta' = theta + dt w_d` (the same for the spin), where `c` is 1/2 for
+// velocity Verlet and 0 for symplectic Euler; forward Euler then also adds
+// `dt a` to the velocities. Then compute the forces at `x'` (for example
+// with `dem2d_contact_forces`) and call `dem2d_integrate_kick`: one step is
+// drift, forces, kick, with the arithmetic of `dem2d_scene_step` (bit for
+// bit when the forces are the same).
+//
+// Arrays: `x`, `v` (`2 n`, in and out), `theta` (`n` or empty, in and
+// out), `omega` (`n`, in and out), `force` (`2 n`), `torque`, `inv_mass`,
+// `inv_inertia` (`n`; inverses `> 0`).
+//
+// Errors (nothing written): NULL pointers, wrong lengths, NaN or infinity
+// in any array or parameter, inverse masses or inertias `<= 0`,
+// `dt <= 0` or an unknown integrator (`INVALID_ARGUMENT`), arrays that
+// overlap (`INVALID_ARGUMENT`), a result that is not finite
+// (`NON_FINITE_STATE`).
+//
+// Ownership: everything is borrowed for the call only. Thread-safe as long
+// as two calls do not write the same arrays.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_integrate_drift(const struct dem2d_integrate_params *params,
+                                   struct dem2d_slice_mut_f64 x,
+                                   struct dem2d_slice_mut_f64 v,
+                                   struct dem2d_slice_mut_f64 theta,
+                                   struct dem2d_slice_mut_f64 omega,
+                                   struct dem2d_slice_f64 force,
+                                   struct dem2d_slice_f64 torque,
+                                   struct dem2d_slice_f64 inv_mass,
+                                   struct dem2d_slice_f64 inv_inertia);
+
+// Second half of a step (see `dem2d_integrate_drift`): with the forces at
+// the drifted positions in `force` and `torque`, adds gravity, applies the
+// particle damping (with the current velocities' signs), stores the
+// resulting total force and torque back into `force` and `torque` (the
+// next drift uses them), and kicks `v += c dt force * inv_mass`,
+// `omega += c dt torque * inv_inertia`, `c` being 1/2 for velocity Verlet,
+// 1 for symplectic Euler and 0 for forward Euler.
+//
+// Arrays (`n = inv_mass.len`): `v` (`2 n`), `omega` (`n`), `force`
+// (`2 n`), `torque` (`n`), all in and out; `inv_mass`, `inv_inertia`
+// (`n`, `> 0`).
+//
+// Errors (nothing written): as `dem2d_integrate_drift`.
+//
+// Ownership: everything is borrowed for the call only. Thread-safe as long
+// as two calls do not write the same arrays.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_integrate_kick(const struct dem2d_integrate_params *params,
+                                  struct dem2d_slice_mut_f64 v,
+                                  struct dem2d_slice_mut_f64 omega,
+                                  struct dem2d_slice_mut_f64 force,
+                                  struct dem2d_slice_mut_f64 torque,
+                                  struct dem2d_slice_f64 inv_mass,
+                                  struct dem2d_slice_f64 inv_inertia);
+
+// The pair critical time step for the law and the two smallest masses of
+// `inv_mass` (one mass against a wall when there is one particle), into
+// `*dt`: `min(2 / w_n (sqrt(1 + zeta^2) - zeta), 2 / w_t)` with
+// `w_n^2 = kn (1/m_i + 1/m_j)`, `w_t^2 = 3 kt (1/m_i + 1/m_j)` (time).
+// Use a fraction of it (the scene's default is 0.1).
+//
+// Errors (nothing written): NULL pointers, an empty array
+// (`LENGTH_MISMATCH`), NaN or infinity, inverse masses `<= 0`, a bad law.
+//
+// Ownership: everything is borrowed for the call only. Thread-safe.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_critical_time_step(const struct dem2d_contact_law *law,
+                                      struct dem2d_slice_f64 inv_mass,
+                                      double *dt);
+
+// The average stress of the contacts, tension positive, row-major into
+// `sigma[4]` (force / length^2 for a volume in length^3):
+// `sigma = -(1 / volume) sum_p b_p (x) f_p`, with `b_p` the branch vector
+// from `i` to the image of `j` and `f_p` the force on `j` from its
+// `pair_force` entry (`fn, ft` as `dem2d_contact_forces` writes them;
+// pairs with zero force are skipped). With `v` and `inv_mass` non-empty
+// the kinetic term `-(1 / volume) sum m v (x) v` is added. For a periodic
+// cell the volume is `det h` times the disk thickness.
+//
+// Arrays: `x` (`2 n`), `pairs` (as in `dem2d_contact_forces`),
+// `pair_force` (`2 np`), `cell` (4 values, row-major `h`; may be NULL when
+// `pairs->shifts` is empty), `v` (`2 n` or empty), `inv_mass` (`n` or
+// empty, `> 0`).
+//
+// Errors (nothing written): NULL pointers, wrong lengths, indices out of
+// range, NaN or infinity, `volume <= 0` or inverse masses `<= 0`
+// (`NON_POSITIVE_VALUE`), a loaded pair whose centres coincide
+// (`INVALID_ARGUMENT`).
+//
+// Ownership: everything is borrowed for the call only. Thread-safe.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_contact_stress(struct dem2d_slice_f64 x,
+                                  const struct dem2d_pair_list *pairs,
+                                  struct dem2d_slice_f64 pair_force,
+                                  const double *cell,
+                                  double volume,
+                                  struct dem2d_slice_f64 v,
+                                  struct dem2d_slice_f64 inv_mass,
+                                  double *sigma);
 
 // Fills `config` with defaults: the seeds' contact model (kn = kt = 1e6,
 // mu = 0.5, no damping), velocity Verlet, a periodic unit cell, skin 0,
@@ -182,7 +629,7 @@ const char *dem2d_status_str(int32_t status);
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_config_default(struct dem2d_scene_config *config);
 
 // Creates a scene; all its storage is allocated here, once.
@@ -196,19 +643,55 @@ dem2d_status dem2d_scene_config_default(struct dem2d_scene_config *config);
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_new(const struct dem2d_scene_config *config, struct dem2d_scene **scene);
 
-// Frees a scene created by `dem2d_scene_new`. NULL is accepted and does
-// nothing. The handle must not be used afterwards (a use of a freed handle
-// is detected only while its memory has not been reused:
-// `DEM2D_STATUS_INVALID_HANDLE`).
+// Releases a scene. For a scene from `dem2d_scene_new` its memory is
+// freed; for one from `dem2d_scene_init_in` the handle is invalidated and
+// the caller may then reuse or free its buffer. NULL is accepted and does
+// nothing. The handle must not be used afterwards (a use of a released
+// handle is detected only while its memory has not been reused:
+// `DEM2D_STATUS_INVALID_HANDLE`; a second release likewise).
+// Not thread-safe on one scene.
 //
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_free(struct dem2d_scene *scene);
+
+// Bytes a caller buffer must have for `dem2d_scene_init_in` with this
+// configuration, into `*bytes` (the handle and every array of the scene).
+//
+// Errors (nothing written): NULL pointers, an invalid configuration (its
+// own code), sizes that overflow (`DEM2D_STATUS_CAPACITY_EXCEEDED`).
+// Ownership: both pointers are borrowed for the call. Thread-safe.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_scene_size_bytes(const struct dem2d_scene_config *config, size_t *bytes);
+
+// Creates a scene in the caller's buffer: nothing is allocated (this works
+// in builds without an allocator). `buffer` must be 8-byte aligned
+// (`DEM2D_STATUS_MISALIGNED_BUFFER`) and at least `dem2d_scene_size_bytes`
+// long (`DEM2D_STATUS_BUFFER_TOO_SMALL`). On success `*scene` receives a
+// handle that lives inside the buffer.
+//
+// Ownership: the caller owns the buffer, which is borrowed from this call
+// until `dem2d_scene_free` on the handle: it must not be freed, moved or
+// written meanwhile. `config` is borrowed for the call. On error nothing
+// is written (neither `*scene` nor the buffer). NULL pointers give
+// `DEM2D_STATUS_NULL_POINTER`. Thread-safe (for distinct buffers).
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes: `buffer` for `len` bytes for the life of the
+// scene.
+dem2d_status dem2d_scene_init_in(const struct dem2d_scene_config *config,
+                                 void *buffer,
+                                 size_t len,
+                                 struct dem2d_scene **scene);
 
 // Adds a disk at rest at `(x, y)` with `radius` and `density`; `*id`
 // receives its identifier (0, 1, 2, ... in insertion order; `id` may be
@@ -220,7 +703,7 @@ dem2d_status dem2d_scene_free(struct dem2d_scene *scene);
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_add_disk(struct dem2d_scene *scene,
                                   double x,
                                   double y,
@@ -233,7 +716,7 @@ dem2d_status dem2d_scene_add_disk(struct dem2d_scene *scene,
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_len(struct dem2d_scene *scene, size_t *len);
 
 // Sets the velocity `(vx, vy)` and spin `omega` of particle `id`.
@@ -242,7 +725,7 @@ dem2d_status dem2d_scene_len(struct dem2d_scene *scene, size_t *len);
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
                                     uint32_t id,
                                     double vx,
@@ -256,7 +739,7 @@ dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_step(struct dem2d_scene *scene, double dt, struct dem2d_step_stats *stats);
 
 // The pair critical time step of the scene (two smallest masses), into
@@ -265,7 +748,7 @@ dem2d_status dem2d_scene_step(struct dem2d_scene *scene, double dt, struct dem2d
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_critical_time_step(struct dem2d_scene *scene, double *dt);
 
 // Copies positions into `xy` as `x0, y0, x1, y1, ...` in id order.
@@ -275,7 +758,7 @@ dem2d_status dem2d_scene_critical_time_step(struct dem2d_scene *scene, double *d
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, size_t len);
 
 // Copies fluctuating velocities into `v` as `vx0, vy0, ...` in id order;
@@ -284,7 +767,7 @@ dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, si
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, size_t len);
 
 // The average contact stress (tension positive), row-major into
@@ -293,8 +776,130 @@ dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, si
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
-// must come from `dem2d_scene_new`.
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_stress(struct dem2d_scene *scene, int32_t kinetic, double *sigma);
+
+// Replaces the contact law (the other step parameters are kept). A law
+// with more history per contact than the scene was created with (a
+// frictional law in a scene created frictionless) is refused with
+// `DEM2D_STATUS_CAPACITY_EXCEEDED`; a change of law restarts the contact
+// histories. Errors leave the scene unchanged. `law` is borrowed for the
+// call. Not thread-safe on one scene.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_set_contact_law(struct dem2d_scene *scene,
+                                         const struct dem2d_contact_law *law);
+
+// Sets the cell's velocity gradient `L` from `l[4]`, row-major
+// (`L[p][q] = dv_p / dx_q`, 1 / time): the periodic cell then deforms as
+// `dh/dt = L h` and the particles follow affinely. An open box may not
+// deform (`DEM2D_STATUS_INVALID_ARGUMENT`); NaN or infinity gives
+// `DEM2D_STATUS_NON_FINITE_INPUT`. `l` is borrowed for the call. Not
+// thread-safe on one scene.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_set_velocity_gradient(struct dem2d_scene *scene, const double *l);
+
+// Copies the current cell matrix `h` (row-major, its columns the cell
+// vectors) into `h[4]`. `h` is borrowed for the call. Not thread-safe on
+// one scene.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_get_cell(struct dem2d_scene *scene, double *h);
+
+// Copies spins (counter-clockwise positive) into `omega` in id order;
+// `len` must be exactly `n` (`DEM2D_STATUS_LENGTH_MISMATCH` otherwise;
+// nothing written). `omega` is borrowed for the call. Not thread-safe on
+// one scene.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_get_spins(struct dem2d_scene *scene, double *omega, size_t len);
+
+// Writes the default options (threshold 0, radius-split contact points,
+// no spins in the contact form, fractions 0.2 / 0.1 / 0.1, computed D50,
+// slip angle 0, sense +1).
+//
+// Ownership: `options` is borrowed for the call; NULL gives
+// `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
+//
+// # Safety
+// A non-NULL pointer must be valid for writes for the call.
+dem2d_status dem2d_voidcell_options_default(struct dem2d_voidcell_options *options);
+
+// Workspace bytes `dem2d_voidcell_analyse` needs for `n_particles`
+// particles and `n_contacts` contacts, into `*bytes`. The workspace must
+// also be 8-byte aligned (`malloc` memory is).
+//
+// Errors: NULL `bytes`; sizes whose workspace would overflow `size_t`
+// (`DEM2D_STATUS_CAPACITY_EXCEEDED`). Ownership: `bytes` is borrowed for
+// the call. Thread-safe.
+//
+// # Safety
+// A non-NULL pointer must be valid for writes for the call.
+dem2d_status dem2d_voidcell_workspace_size(size_t n_particles, size_t n_contacts, size_t *bytes);
+
+// An upper bound on the number of void cells of `n_contacts` contacts
+// (`2 n_contacts / 3 + 1`), into `*cells`: tables of this many rows are
+// always large enough. Ownership: `cells` is borrowed for the call; NULL
+// gives `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
+//
+// # Safety
+// A non-NULL pointer must be valid for writes for the call.
+dem2d_status dem2d_voidcell_max_cells(size_t n_contacts, size_t *cells);
+
+// Runs the void-cell analysis (see the Rust `voidcell::analyse`): the
+// load-bearing particle graph, its cells, their geometry and kinematics,
+// the assembly means and the structures; copies the per-cell tables the
+// caller asks for into `cells` and the scalars into `*summary`.
+//
+// Arguments:
+// - `assembly`: the particles, contacts and motion (see `dem2d_voidcell_input`).
+// - `options`: settings, or NULL for the defaults.
+// - `workspace`, `workspace_len`: scratch of at least
+//   `dem2d_voidcell_workspace_size` bytes, 8-byte aligned; its contents
+//   afterwards are unspecified.
+// - `cells`: the per-cell tables wanted, or NULL for none.
+// - `n_cells`: receives the number of void cells (may be NULL). It is
+//   written on success and on `DEM2D_STATUS_BUFFER_TOO_SMALL` from a
+//   table (the size query: call with empty tables, or size them with
+//   `dem2d_voidcell_max_cells`).
+// - `summary`: receives the means and counts (may be NULL).
+//
+// Errors (nothing written but `*n_cells` as above): NULL pointers, wrong
+// lengths, indices out of range, NaN or infinity in any array, radii
+// `<= 0`, `det h <= 0` (`DEGENERATE_CELL`), non-zero shifts in an open
+// plane, self or duplicate contacts, no load-bearing network
+// (`EMPTY_GRAPH`), crossing branch vectors (`NON_PLANAR_GRAPH`), a
+// workspace that is too small (`BUFFER_TOO_SMALL`) or not 8-byte aligned
+// (`MISALIGNED_BUFFER`), a table that overlaps an input or the workspace
+// (`INVALID_ARGUMENT`), options out of range (`INVALID_ARGUMENT`).
+//
+// Ownership: every pointer is borrowed for the call only; the caller
+// allocates and frees the workspace and the tables. Thread-safe as long as
+// concurrent calls use distinct workspaces and tables.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_voidcell_analyse(const struct dem2d_voidcell_input *assembly,
+                                    const struct dem2d_voidcell_options *options,
+                                    void *workspace,
+                                    size_t workspace_len,
+                                    const struct dem2d_voidcell_cells *cells,
+                                    size_t *n_cells,
+                                    struct dem2d_voidcell_summary *summary);
 
 #ifdef __cplusplus
 }  // extern "C"

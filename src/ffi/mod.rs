@@ -12,9 +12,15 @@
 #![allow(non_camel_case_types)]
 
 mod boundary;
+mod kernels;
 mod scene;
+mod types;
+mod voidcell;
 
+pub use kernels::*;
 pub use scene::*;
+pub use types::*;
+pub use voidcell::*;
 
 use crate::status::Status;
 
@@ -28,12 +34,12 @@ pub const DEM2D_VERSION_PATCH: u32 = 0;
 /// Writes the library's version.
 ///
 /// Ownership: the three pointers are borrowed for the call only; none may
-/// be NULL (`DEM2D_STATUS_NULL_POINTER`). Thread-safe.
+/// be NULL (`DEM2D_STATUS_NULL_POINTER`; nothing is written then).
+/// Thread-safe.
 ///
 /// # Safety
-/// Every non-NULL pointer must be valid for the reads and writes this
-/// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// Every non-NULL pointer must be valid for writes of a `uint32_t` for the
+/// duration of the call.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_version(
     major: *mut u32,

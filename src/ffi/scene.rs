@@ -1,8 +1,7 @@
 //! The `dem2d_scene` handle: a standalone simulation owned by the library.
 
-#[cfg(feature = "alloc")]
-use super::boundary::input;
-use super::boundary::{guard, out, slice_mut};
+use super::boundary::{guard, input, out, slice_mut};
+use super::types::{dem2d_contact_law, mat2, rows};
 use crate::cell::Cell;
 use crate::contact::{Frictionless, LinearCoulomb};
 use crate::geom::{Mat2, Vec2};
@@ -91,12 +90,20 @@ impl From<StepStats> for dem2d_step_stats {
 
 const MAGIC: u64 = 0x6465_6d32_645f_7363; // "dem2d_sc"
 
-/// An opaque simulation handle. Create with `dem2d_scene_new`, free with
+/// An opaque simulation handle. Create with `dem2d_scene_new` (library
+/// memory) or `dem2d_scene_init_in` (caller memory); release with
 /// `dem2d_scene_free`.
 pub struct dem2d_scene {
     magic: u64,
+    /// True when the handle was allocated by `dem2d_scene_new`.
+    owned: bool,
     scene: Scene<'static>,
 }
+
+const _: () = assert!(core::mem::align_of::<dem2d_scene>() <= 8);
+
+/// Bytes of the handle at the start of a caller buffer, rounded up to 8.
+const HANDLE_BYTES: usize = core::mem::size_of::<dem2d_scene>().div_ceil(8) * 8;
 
 impl dem2d_scene_config {
     fn to_rust(self) -> Result<(Capacities, StepParams, Cell)> {
@@ -156,7 +163,7 @@ impl dem2d_scene_config {
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_config_default(config: *mut dem2d_scene_config) -> Status {
     guard(|| {
@@ -194,7 +201,7 @@ pub unsafe extern "C" fn dem2d_scene_config_default(config: *mut dem2d_scene_con
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[cfg(feature = "alloc")]
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_new(
@@ -210,6 +217,7 @@ pub unsafe extern "C" fn dem2d_scene_new(
         let s = Scene::new(caps, p, cell)?;
         let b = alloc::boxed::Box::new(dem2d_scene {
             magic: MAGIC,
+            owned: true,
             scene: s,
         });
         *dst = alloc::boxed::Box::into_raw(b);
@@ -217,30 +225,128 @@ pub unsafe extern "C" fn dem2d_scene_new(
     })
 }
 
-/// Frees a scene created by `dem2d_scene_new`. NULL is accepted and does
-/// nothing. The handle must not be used afterwards (a use of a freed handle
-/// is detected only while its memory has not been reused:
-/// `DEM2D_STATUS_INVALID_HANDLE`).
+/// Releases a scene. For a scene from `dem2d_scene_new` its memory is
+/// freed; for one from `dem2d_scene_init_in` the handle is invalidated and
+/// the caller may then reuse or free its buffer. NULL is accepted and does
+/// nothing. The handle must not be used afterwards (a use of a released
+/// handle is detected only while its memory has not been reused:
+/// `DEM2D_STATUS_INVALID_HANDLE`; a second release likewise).
+/// Not thread-safe on one scene.
 ///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
-#[cfg(feature = "alloc")]
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_free(scene: *mut dem2d_scene) -> Status {
     guard(|| {
         if scene.is_null() {
             return Ok(());
         }
-        // SAFETY: non-null handle from `dem2d_scene_new` per the contract.
+        // SAFETY: non-null handle per the contract.
         unsafe {
             if (*scene).magic != MAGIC {
                 return Err(Status::InvalidHandle);
             }
             (*scene).magic = 0;
-            drop(alloc::boxed::Box::from_raw(scene));
+            if (*scene).owned {
+                #[cfg(feature = "alloc")]
+                drop(alloc::boxed::Box::from_raw(scene));
+            } else {
+                core::ptr::drop_in_place(&mut (*scene).scene);
+            }
         }
+        Ok(())
+    })
+}
+
+/// Bytes a caller buffer must have for `dem2d_scene_init_in` with this
+/// configuration, into `*bytes` (the handle and every array of the scene).
+///
+/// Errors (nothing written): NULL pointers, an invalid configuration (its
+/// own code), sizes that overflow (`DEM2D_STATUS_CAPACITY_EXCEEDED`).
+/// Ownership: both pointers are borrowed for the call. Thread-safe.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_size_bytes(
+    config: *const dem2d_scene_config,
+    bytes: *mut usize,
+) -> Status {
+    guard(|| {
+        // SAFETY: checked non-null.
+        let cfg = unsafe { *input(config)? };
+        let (caps, p, _) = cfg.to_rust()?;
+        let n = Scene::size_bytes(&caps, &p)?
+            .checked_add(HANDLE_BYTES)
+            .ok_or(Status::CapacityExceeded)?;
+        // SAFETY: checked non-null.
+        unsafe { *out(bytes)? = n };
+        Ok(())
+    })
+}
+
+/// Creates a scene in the caller's buffer: nothing is allocated (this works
+/// in builds without an allocator). `buffer` must be 8-byte aligned
+/// (`DEM2D_STATUS_MISALIGNED_BUFFER`) and at least `dem2d_scene_size_bytes`
+/// long (`DEM2D_STATUS_BUFFER_TOO_SMALL`). On success `*scene` receives a
+/// handle that lives inside the buffer.
+///
+/// Ownership: the caller owns the buffer, which is borrowed from this call
+/// until `dem2d_scene_free` on the handle: it must not be freed, moved or
+/// written meanwhile. `config` is borrowed for the call. On error nothing
+/// is written (neither `*scene` nor the buffer). NULL pointers give
+/// `DEM2D_STATUS_NULL_POINTER`. Thread-safe (for distinct buffers).
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes: `buffer` for `len` bytes for the life of the
+/// scene.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_init_in(
+    config: *const dem2d_scene_config,
+    buffer: *mut core::ffi::c_void,
+    len: usize,
+    scene: *mut *mut dem2d_scene,
+) -> Status {
+    guard(|| {
+        // SAFETY: checked non-null.
+        let cfg = unsafe { *input(config)? };
+        // SAFETY: checked non-null.
+        let dst = unsafe { out(scene)? };
+        if buffer.is_null() {
+            return Err(Status::NullPointer);
+        }
+        if (buffer as usize) % 8 != 0 {
+            return Err(Status::MisalignedBuffer);
+        }
+        let (caps, p, cell) = cfg.to_rust()?;
+        let need = Scene::size_bytes(&caps, &p)?
+            .checked_add(HANDLE_BYTES)
+            .ok_or(Status::CapacityExceeded)?;
+        if len < need {
+            return Err(Status::BufferTooSmall);
+        }
+        let base = buffer as *mut u8;
+        // SAFETY: the caller lends `len >= HANDLE_BYTES` bytes for the life
+        // of the scene (the `'static` here is that contract); the arrays
+        // start after the handle and do not overlap it.
+        let rest: &'static mut [u8] =
+            unsafe { core::slice::from_raw_parts_mut(base.add(HANDLE_BYTES), len - HANDLE_BYTES) };
+        let s = Scene::init_in(rest, caps, p, cell)?;
+        let h = base as *mut dem2d_scene;
+        // SAFETY: aligned (checked, and the handle's alignment is <= 8),
+        // inside the buffer, not overlapping `rest`.
+        unsafe {
+            h.write(dem2d_scene {
+                magic: MAGIC,
+                owned: false,
+                scene: s,
+            })
+        };
+        *dst = h;
         Ok(())
     })
 }
@@ -265,7 +371,7 @@ unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_add_disk(
     scene: *mut dem2d_scene,
@@ -292,7 +398,7 @@ pub unsafe extern "C" fn dem2d_scene_add_disk(
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_len(scene: *mut dem2d_scene, len: *mut usize) -> Status {
     guard(|| {
@@ -311,7 +417,7 @@ pub unsafe extern "C" fn dem2d_scene_len(scene: *mut dem2d_scene, len: *mut usiz
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_set_motion(
     scene: *mut dem2d_scene,
@@ -339,7 +445,7 @@ pub unsafe extern "C" fn dem2d_scene_set_motion(
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_step(
     scene: *mut dem2d_scene,
@@ -364,7 +470,7 @@ pub unsafe extern "C" fn dem2d_scene_step(
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_critical_time_step(
     scene: *mut dem2d_scene,
@@ -387,7 +493,7 @@ pub unsafe extern "C" fn dem2d_scene_critical_time_step(
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_positions(
     scene: *mut dem2d_scene,
@@ -409,7 +515,7 @@ pub unsafe extern "C" fn dem2d_scene_get_positions(
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_velocities(
     scene: *mut dem2d_scene,
@@ -431,7 +537,7 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_stress(
     scene: *mut dem2d_scene,
@@ -444,6 +550,103 @@ pub unsafe extern "C" fn dem2d_scene_stress(
         let dst = unsafe { slice_mut(sigma, 4)? };
         let m = s.stress(kinetic != 0);
         dst.copy_from_slice(&[m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]]);
+        Ok(())
+    })
+}
+
+/// Replaces the contact law (the other step parameters are kept). A law
+/// with more history per contact than the scene was created with (a
+/// frictional law in a scene created frictionless) is refused with
+/// `DEM2D_STATUS_CAPACITY_EXCEEDED`; a change of law restarts the contact
+/// histories. Errors leave the scene unchanged. `law` is borrowed for the
+/// call. Not thread-safe on one scene.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_set_contact_law(
+    scene: *mut dem2d_scene,
+    law: *const dem2d_contact_law,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle and input contracts.
+        let (s, l) = unsafe { (handle(scene)?, *input(law)?) };
+        let mut p = *s.params();
+        p.model = l.to_model()?;
+        s.set_params(p)
+    })
+}
+
+/// Sets the cell's velocity gradient `L` from `l[4]`, row-major
+/// (`L[p][q] = dv_p / dx_q`, 1 / time): the periodic cell then deforms as
+/// `dh/dt = L h` and the particles follow affinely. An open box may not
+/// deform (`DEM2D_STATUS_INVALID_ARGUMENT`); NaN or infinity gives
+/// `DEM2D_STATUS_NON_FINITE_INPUT`. `l` is borrowed for the call. Not
+/// thread-safe on one scene.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_set_velocity_gradient(
+    scene: *mut dem2d_scene,
+    l: *const f64,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract; a non-null `l` lends 4 doubles.
+        let (s, l) = unsafe { (handle(scene)?, *input(l as *const [f64; 4])?) };
+        s.set_velocity_gradient(mat2(&l))
+    })
+}
+
+/// Copies the current cell matrix `h` (row-major, its columns the cell
+/// vectors) into `h[4]`. `h` is borrowed for the call. Not thread-safe on
+/// one scene.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_get_cell(scene: *mut dem2d_scene, h: *mut f64) -> Status {
+    guard(|| {
+        // SAFETY: handle contract; a non-null `h` lends 4 doubles.
+        unsafe {
+            let s = handle(scene)?;
+            *out(h as *mut [f64; 4])? = rows(&s.cell().h);
+        }
+        Ok(())
+    })
+}
+
+/// Copies spins (counter-clockwise positive) into `omega` in id order;
+/// `len` must be exactly `n` (`DEM2D_STATUS_LENGTH_MISMATCH` otherwise;
+/// nothing written). `omega` is borrowed for the call. Not thread-safe on
+/// one scene.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_get_spins(
+    scene: *mut dem2d_scene,
+    omega: *mut f64,
+    len: usize,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract; caller lends `len` doubles.
+        let s = unsafe { handle(scene)? };
+        let dst = unsafe { slice_mut(omega, len)? };
+        if dst.len() != s.len() {
+            return Err(Status::LengthMismatch);
+        }
+        for (id, w) in s.ids().iter().zip(s.spins()) {
+            dst[*id as usize] = *w;
+        }
         Ok(())
     })
 }
