@@ -18,6 +18,7 @@
 //! identifier given at [`Scene::add_disk`], its insertion index) to follow a
 //! particle.
 
+mod access;
 mod config;
 mod measure;
 mod step;
