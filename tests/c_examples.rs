@@ -1,5 +1,6 @@
-//! The C examples are tests: the static library is built, every example is
-//! compiled with gcc / g++ at full warnings as errors, run, and checked.
+//! The C examples are tests: the static library is built (with the
+//! shipped `capi` profile, `panic = "abort"`), every example is compiled
+//! with gcc / g++ at full warnings as errors, run, and checked.
 //! `DEM2D_SANITIZE=1` adds `-fsanitize=address,undefined` (used by CI).
 
 use std::path::{Path, PathBuf};
@@ -21,7 +22,8 @@ fn staticlib() -> &'static Path {
             .env("CARGO_TARGET_DIR", &target)
             .args([
                 "rustc",
-                "--release",
+                "--profile",
+                "capi",
                 "--lib",
                 "--features",
                 "capi",
@@ -31,7 +33,7 @@ fn staticlib() -> &'static Path {
             .status()
             .expect("cargo rustc");
         assert!(status.success(), "building the static library failed");
-        target.join("release/libdem2d.a")
+        target.join("capi/libdem2d.a")
     })
 }
 
@@ -48,6 +50,19 @@ fn sanitize() -> Vec<&'static str> {
 }
 
 fn compile(src: &str, cxx: bool) -> PathBuf {
+    compile_with(src, cxx, &[], &[], true)
+}
+
+/// Compiles an example with extra compiler flags (before the source) and
+/// extra link arguments (after the library); `sanitized` allows the
+/// sanitizers of `DEM2D_SANITIZE`.
+fn compile_with(
+    src: &str,
+    cxx: bool,
+    flags: &[String],
+    libs: &[String],
+    sanitized: bool,
+) -> PathBuf {
     let lib = staticlib();
     let out_dir = root().join("target/capi/examples");
     std::fs::create_dir_all(&out_dir).unwrap();
@@ -58,13 +73,15 @@ fn compile(src: &str, cxx: bool) -> PathBuf {
     } else {
         cmd.args(["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]);
     }
-    cmd.args(sanitize())
+    cmd.args(if sanitized { sanitize() } else { vec![] })
         .arg("-I")
         .arg(root().join("include"))
+        .args(flags)
         .arg(root().join("examples-c").join(src))
         .arg("-o")
         .arg(&exe)
         .arg(lib)
+        .args(libs)
         .args(["-lpthread", "-ldl", "-lm"]);
     let o = cmd.output().expect("compiler");
     assert!(
@@ -76,7 +93,15 @@ fn compile(src: &str, cxx: bool) -> PathBuf {
 }
 
 fn run(exe: &Path) -> String {
-    let o = Command::new(exe).output().unwrap();
+    run_args(exe, &[])
+}
+
+fn run_args(exe: &Path, args: &[&std::ffi::OsStr]) -> String {
+    let o = Command::new(exe)
+        .current_dir(root().join("examples-c"))
+        .args(args)
+        .output()
+        .unwrap();
     let out = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(
         o.status.success(),
@@ -151,6 +176,271 @@ fn two_disks_in_c_matches_rust_bit_for_bit() {
 #[test]
 fn header_compiles_as_cpp_twice() {
     run(&compile("header_twice.cpp", true));
+}
+
+/// The periodic assembly through the handle (library and caller memory,
+/// compared inside the C program) ends where the same scene through the
+/// Rust API ends, bit for bit; the program also checks its bad inputs.
+#[test]
+fn periodic_assembly_in_c_matches_rust_bit_for_bit() {
+    let out = run(&compile("periodic_assembly.c", false));
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("positions"))
+        .expect("positions line");
+    let c_vals: Vec<f64> = line
+        .split_whitespace()
+        .skip(1)
+        .map(parse_hex_float)
+        .collect();
+
+    use dem2d::cell::Cell;
+    use dem2d::contact::LinearCoulomb;
+    use dem2d::geom::{Mat2, Vec2};
+    use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
+    const NX: usize = 7;
+    const NY: usize = 7;
+    let mut p = StepParams::new(ContactModel::LinearCoulomb(LinearCoulomb {
+        kn: 1.0e4,
+        kt: 1.0e4,
+        mu: 0.3,
+        damping_ratio: 0.1,
+    }));
+    p.skin = 0.1;
+    let n = NX * NY;
+    let mut sc = Scene::new(
+        Capacities::for_particles(n),
+        p,
+        Cell::periodic_rect(NX as f64, NY as f64),
+    )
+    .unwrap();
+    let mut seed: u64 = 99;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / 9007199254740992.0 * 2.0 - 1.0
+    };
+    for k in 0..n {
+        let x = ((k % NX) as f64 + 0.5) + 0.02 * rnd();
+        let y = ((k / NX) as f64 + 0.5) + 0.02 * rnd();
+        let r = 0.5 * (1.0 + 0.04 * rnd());
+        let id = sc
+            .add_disk(&Disk::at_rest(Vec2::new(x, y), r, 1.0))
+            .unwrap();
+        let vx = 0.05 * rnd();
+        let vy = 0.05 * rnd();
+        sc.set_motion(id as usize, Vec2::new(vx, vy), 0.0).unwrap();
+    }
+    sc.set_velocity_gradient(Mat2::new(0.0, 0.05, 0.0, 0.0))
+        .unwrap();
+    let dt = sc.critical_time_step() * 0.1;
+    for _ in 0..1500 {
+        sc.step(dt).unwrap();
+    }
+    let mut xy = vec![0.0; 2 * n];
+    for (id, x) in sc.ids().iter().zip(sc.positions()) {
+        xy[2 * *id as usize] = x.x;
+        xy[2 * *id as usize + 1] = x.y;
+    }
+    assert_eq!(c_vals.len(), 2 * n);
+    for (k, (c, r)) in c_vals.iter().zip(&xy).enumerate() {
+        assert_eq!(c.to_bits(), r.to_bits(), "value {k}: C {c} vs Rust {r}");
+    }
+    let cell_line = out.lines().find(|l| l.starts_with("cell")).unwrap();
+    let h: Vec<f64> = cell_line
+        .split_whitespace()
+        .skip(1)
+        .map(parse_hex_float)
+        .collect();
+    let hr = sc.cell().h;
+    assert_eq!(
+        h.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        [hr[(0, 0)], hr[(0, 1)], hr[(1, 0)], hr[(1, 1)]]
+            .iter()
+            .map(|v| v.to_bits())
+            .collect::<Vec<_>>()
+    );
+}
+
+/// The void-cell analysis of the committed data file through C gives the
+/// Rust API's cells bit for bit (the program also checks its bad inputs).
+#[test]
+fn voidcell_file_in_c_matches_rust_bit_for_bit() {
+    let out = run(&compile("voidcell_file.c", false));
+    assert!(out.contains("bad input refused"));
+
+    use dem2d::geom::{Mat2, Vec2};
+    use dem2d::graph::{Assembly, Domain};
+    use dem2d::voidcell::{self, slip_filter, Motion, Options, SlipSense};
+    let text = std::fs::read_to_string(root().join("examples-c/data/hex_patch.txt")).unwrap();
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty());
+    let nums = |l: &str| -> Vec<f64> {
+        l.split_whitespace()
+            .filter_map(|w| w.parse::<f64>().ok())
+            .collect()
+    };
+    let h = nums(lines.next().unwrap());
+    let l = nums(lines.next().unwrap());
+    let n = nums(lines.next().unwrap())[0] as usize;
+    let (mut x, mut r, mut u, mut w) = (vec![], vec![], vec![], vec![]);
+    for _ in 0..n {
+        let v = nums(lines.next().unwrap());
+        x.push(Vec2::new(v[0], v[1]));
+        r.push(v[2]);
+        u.push(Vec2::new(v[3], v[4]));
+        w.push(v[5]);
+    }
+    let nc = nums(lines.next().unwrap())[0] as usize;
+    let (mut pairs, mut shifts, mut f) = (vec![], vec![], vec![]);
+    for _ in 0..nc {
+        let v = nums(lines.next().unwrap());
+        pairs.push([v[0] as u32, v[1] as u32]);
+        shifts.push([v[2] as i32, v[3] as i32]);
+        f.push(v[4]);
+    }
+    let asm = Assembly {
+        positions: &x,
+        radii: &r,
+        pairs: &pairs,
+        shifts: &shifts,
+        forces: &f,
+        domain: Domain::Periodic(Mat2::new(h[0], h[1], h[2], h[3])),
+    };
+    let motion = Motion {
+        motion: &u,
+        spins: &w,
+        cell_gradient: Mat2::new(l[0], l[1], l[2], l[3]),
+    };
+    let mut ws = vec![0u64; voidcell::workspace_size(n, nc) / 8 + 1];
+    // SAFETY: the u64 buffer viewed as bytes.
+    let bytes = unsafe { std::slice::from_raw_parts_mut(ws.as_mut_ptr() as *mut u8, ws.len() * 8) };
+    let vc = voidcell::analyse(&asm, &motion, &Options::default(), bytes).unwrap();
+    let nf = vc.area.len();
+    let mut slip = vec![0.0; nf];
+    slip_filter(&vc, 0.5, SlipSense::Minus, &mut slip).unwrap();
+    let cells: Vec<&str> = out.lines().filter(|l| l.starts_with("cell ")).collect();
+    assert_eq!(cells.len(), nf);
+    for (k, line) in cells.iter().enumerate() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(words[1].parse::<usize>().unwrap(), k);
+        assert_eq!(words[2].parse::<u32>().unwrap(), vc.valence[k]);
+        let c: Vec<u64> = words[3..]
+            .iter()
+            .map(|s| parse_hex_float(s).to_bits())
+            .collect();
+        let g = vc.gradient[k];
+        let want: Vec<u64> = [
+            vc.area[k],
+            vc.centroid[k].x,
+            vc.centroid[k].y,
+            g[(0, 0)],
+            g[(0, 1)],
+            g[(1, 0)],
+            g[(1, 1)],
+            vc.d_norm[k],
+            vc.material_spin(k),
+            slip[k],
+        ]
+        .iter()
+        .map(|v| v.to_bits())
+        .collect();
+        assert_eq!(c, want, "cell {k}");
+    }
+    let means = out.lines().find(|l| l.starts_with("means")).unwrap();
+    let m: Vec<u64> = means
+        .split_whitespace()
+        .skip(1)
+        .map(|s| parse_hex_float(s).to_bits())
+        .collect();
+    let vm = vc.means;
+    assert_eq!(
+        m,
+        [vm.area, vm.d_norm, vm.material_spin, vm.particle_spin]
+            .iter()
+            .map(|v| v.to_bits())
+            .collect::<Vec<_>>()
+    );
+}
+
+/// Compiler and linker flags of the MPI installation LIGGGHTS was built
+/// with, or `None` when there is no `mpicxx`.
+fn mpi_flags() -> Option<(Vec<String>, Vec<String>)> {
+    let show = |what: &str| -> Option<Vec<String>> {
+        let o = Command::new("mpicxx").arg(what).output().ok()?;
+        if !o.status.success() {
+            return None;
+        }
+        Some(
+            String::from_utf8_lossy(&o.stdout)
+                .split_whitespace()
+                .map(str::to_owned)
+                .collect(),
+        )
+    };
+    let compile = show("--showme:compile")?
+        .into_iter()
+        .flat_map(|f| match f.strip_prefix("-I") {
+            // System headers: their warnings are not ours.
+            Some(dir) => vec!["-isystem".to_owned(), dir.to_owned()],
+            None => vec![f],
+        })
+        .collect();
+    Some((compile, show("--showme:link")?))
+}
+
+/// The LIGGGHTS wrapper: a periodic monolayer run through libliggghts,
+/// whose particles and contacts dem2d analyses every 1000 steps. Each
+/// snapshot must satisfy Euler's relation on the torus (V - E + F = 0),
+/// cell areas summing to the box area, a compressive contact stress, and a
+/// mean cell gradient equal to the box's. Runs wherever libliggghts and its
+/// MPI headers are installed (`.ci/run` installs them).
+#[test]
+fn liggghts_wrapper_analyses_a_liggghts_run() {
+    let header = Path::new("/usr/include/liggghts/library.h");
+    let lib_found = [
+        "/usr/lib/x86_64-linux-gnu",
+        "/usr/lib64",
+        "/usr/lib",
+        "/usr/local/lib",
+    ]
+    .iter()
+    .any(|d| Path::new(d).join("libliggghts.so").exists());
+    let mpi = mpi_flags();
+    if !header.exists() || !lib_found || mpi.is_none() {
+        let msg = "skipped: libliggghts not installed (apt-get install liggghts \
+                   libliggghts-dev mpi-default-dev)";
+        println!("{msg}");
+        eprintln!("{msg}");
+        return;
+    }
+    let (mut flags, mpi_link) = mpi.unwrap();
+    flags.splice(
+        0..0,
+        ["-isystem".to_owned(), "/usr/include/liggghts".to_owned()],
+    );
+    let mut libs = vec!["-lliggghts".to_owned()];
+    libs.extend(mpi_link);
+    let exe = compile_with("liggghts_voidcells.cpp", true, &flags, &libs, false);
+    let out = run_args(
+        &exe,
+        &[
+            "liggghts_monolayer.in".as_ref(),
+            "3".as_ref(),
+            "1000".as_ref(),
+        ],
+    );
+    let checks: Vec<&str> = out.lines().filter(|l| l.starts_with("check")).collect();
+    assert_eq!(checks.len(), 3, "{out}");
+    for c in checks {
+        assert_eq!(
+            c, "check euler 1 area 1 compressive 1 mean_gradient 1",
+            "{out}"
+        );
+    }
+    assert!(out.contains("graph V 120"), "{out}");
 }
 
 /// Parses C's `%a` output (`0x1.8p+3`, `-0x0p+0`).

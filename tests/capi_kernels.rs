@@ -122,7 +122,12 @@ fn drift_forces_kick_reproduce_the_scene_step_bit_for_bit() {
             integrator: 0,
             dt,
             gravity: [0.0, -0.05],
-            l: [cell.l[(0, 0)], cell.l[(0, 1)], cell.l[(1, 0)], cell.l[(1, 1)]],
+            l: [
+                cell.l[(0, 0)],
+                cell.l[(0, 1)],
+                cell.l[(1, 0)],
+                cell.l[(1, 1)],
+            ],
             origin: [cell.origin.x, cell.origin.y],
             local_damping: 0.0,
             viscous_damping: 0.0,
@@ -314,11 +319,38 @@ fn bad_input_to_the_force_kernel_writes_nothing() {
     untouched(s, o, Status::NonFiniteInput);
     let (s, o) = run(&x, &[1.0, 0.0, 1.0], &good, law(), frame, 2, 6);
     untouched(s, o, Status::NonPositiveValue);
-    let (s, o) = run(&x, &r, &good, dem2d_contact_law { kind: 9, ..law() }, frame, 2, 6);
+    let (s, o) = run(
+        &x,
+        &r,
+        &good,
+        dem2d_contact_law { kind: 9, ..law() },
+        frame,
+        2,
+        6,
+    );
     untouched(s, o, Status::InvalidArgument);
-    let (s, o) = run(&x, &r, &good, dem2d_contact_law { kn: f64::INFINITY, ..law() }, frame, 2, 6);
+    let (s, o) = run(
+        &x,
+        &r,
+        &good,
+        dem2d_contact_law {
+            kn: f64::INFINITY,
+            ..law()
+        },
+        frame,
+        2,
+        6,
+    );
     untouched(s, o, Status::NonFiniteInput);
-    let (s, o) = run(&x, &r, &good, law(), dem2d_frame { dt: -1.0, ..frame }, 2, 6);
+    let (s, o) = run(
+        &x,
+        &r,
+        &good,
+        law(),
+        dem2d_frame { dt: -1.0, ..frame },
+        2,
+        6,
+    );
     untouched(s, o, Status::InvalidArgument);
     // Disks 0 and 1 overlap by 0.1 of a radius: a limit of 0.05 refuses.
     let f2 = dem2d_frame {
