@@ -412,6 +412,10 @@ fn liggghts_wrapper_analyses_a_liggghts_run() {
     if !header.exists() || !lib_found || mpi.is_none() {
         let msg = "skipped: libliggghts not installed (apt-get install liggghts \
                    libliggghts-dev mpi-default-dev)";
+        assert!(
+            std::env::var_os("DEM2D_REQUIRE_LIGGGHTS").is_none(),
+            "DEM2D_REQUIRE_LIGGGHTS is set but {msg}"
+        );
         println!("{msg}");
         eprintln!("{msg}");
         return;

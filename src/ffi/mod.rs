@@ -113,6 +113,35 @@ mod tests {
         }
     }
 
+    /// Every `extern "C"` body runs inside the boundary guard (the one
+    /// exception, `dem2d_status_str`, only indexes a static table).
+    #[test]
+    fn every_extern_fn_goes_through_the_guard() {
+        let files = [
+            include_str!("mod.rs"),
+            include_str!("scene.rs"),
+            include_str!("kernels.rs"),
+            include_str!("voidcell.rs"),
+        ];
+        let mut seen = 0;
+        for src in files {
+            for part in src.split("extern \"C\" fn ").skip(1) {
+                let name = part.split('(').next().unwrap();
+                if name == "dem2d_status_str" {
+                    continue;
+                }
+                let body = &part[part.find("-> Status {").expect(name) + 11..];
+                let first = body.trim_start();
+                assert!(
+                    first.starts_with("guard(") || first.starts_with("boundary::guard("),
+                    "{name} does not start with guard(...)"
+                );
+                seen += 1;
+            }
+        }
+        assert!(seen >= 28, "only {seen} functions found");
+    }
+
     #[test]
     fn version_constants_match_cargo() {
         assert_eq!(
