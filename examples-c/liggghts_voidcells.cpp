@@ -6,9 +6,32 @@
  *   liggghts_voidcells <physics script> [snapshots] [steps per snapshot]
  *
  * LIGGGHTS owns the particles; this program only reads its arrays (x, v,
- * omega, radius, id) and the local array of `compute pair/gran/local`.
- * Runs on one MPI rank (every atom owned locally). Exit status 0 = all
- * checks passed.
+ * omega, radius, rmass, id) and the local array of `compute
+ * pair/gran/local`. Exit status 0 = all checks passed.
+ *
+ * What LIGGGHTS 3.8 (Debian libliggghts-dev) does not provide, and how this
+ * wrapper makes up for it:
+ * - No image shift per contact: `pair/gran/local` gives only a "crosses a
+ *   periodic boundary" flag, and its `pos` columns hold the owned (wrapped)
+ *   positions of both particles, not the ghost image. The shift is
+ *   recovered as the nearest image, which is exact while contacts are
+ *   shorter than half the box.
+ * - No row count through the C library interface: `lammps_extract_compute`
+ *   returns the local array but not its length, and `lammps_extract_global`
+ *   has no box deformation rate. The wrapper therefore uses the C++ classes
+ *   (`Compute::size_local_rows`, `Domain::h_rate`, `Atom::map`), so it must
+ *   be compiled as C++ against the LIGGGHTS headers.
+ * - The headers include <mpi.h>, but the package does not depend on the MPI
+ *   development files: install mpi-default-dev as well.
+ * - Normal and tangential forces: taken from the total contact force column
+ *   (the force on the first particle), projected on the branch vector.
+ * - LIGGGHTS is three-dimensional: the assembly is a monolayer of spheres at
+ *   z = 0 (masses of spheres, forces in the plane), and the stress is per
+ *   unit volume of a slab one mean diameter thick.
+ * - Atoms are created one by one (`create_atoms single`): creating a
+ *   one-layer custom lattice in a thin region did not terminate here.
+ * - One MPI rank: every atom must be owned locally (checked); a parallel
+ *   run would gather atoms and contacts first.
  */
 #include "dem2d.h"
 
