@@ -700,6 +700,13 @@ dem2d_status dem2d_scene_init_in(const struct dem2d_scene_config *config,
 // `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
 // one scene.
 //
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
@@ -713,6 +720,13 @@ dem2d_status dem2d_scene_add_disk(struct dem2d_scene *scene,
 
 // Number of particles, into `*len`. Not thread-safe on one scene.
 //
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
@@ -721,6 +735,13 @@ dem2d_status dem2d_scene_len(struct dem2d_scene *scene, size_t *len);
 
 // Sets the velocity `(vx, vy)` and spin `omega` of particle `id`.
 // Unknown id: `DEM2D_STATUS_INDEX_OUT_OF_RANGE`.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
 //
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
@@ -736,6 +757,13 @@ dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
 // measured. On error nothing is written and the scene is as before the
 // step (see the Rust `Scene::step`). Not thread-safe on one scene.
 //
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
@@ -744,6 +772,13 @@ dem2d_status dem2d_scene_step(struct dem2d_scene *scene, double dt, struct dem2d
 
 // The pair critical time step of the scene (two smallest masses), into
 // `*dt`.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
 //
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
@@ -755,6 +790,13 @@ dem2d_status dem2d_scene_critical_time_step(struct dem2d_scene *scene, double *d
 // `len` must be exactly `2 * n` (`DEM2D_STATUS_LENGTH_MISMATCH`
 // otherwise; nothing written). `xy` is borrowed for the call.
 //
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
@@ -764,6 +806,13 @@ dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, si
 // Copies fluctuating velocities into `v` as `vx0, vy0, ...` in id order;
 // `len` must be `2 * n`.
 //
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
@@ -772,6 +821,13 @@ dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, si
 
 // The average contact stress (tension positive), row-major into
 // `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
 //
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
@@ -785,6 +841,13 @@ dem2d_status dem2d_scene_stress(struct dem2d_scene *scene, int32_t kinetic, doub
 // `DEM2D_STATUS_CAPACITY_EXCEEDED`; a change of law restarts the contact
 // histories. Errors leave the scene unchanged. `law` is borrowed for the
 // call. Not thread-safe on one scene.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
 //
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
@@ -800,6 +863,13 @@ dem2d_status dem2d_scene_set_contact_law(struct dem2d_scene *scene,
 // `DEM2D_STATUS_NON_FINITE_INPUT`. `l` is borrowed for the call. Not
 // thread-safe on one scene.
 //
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
@@ -809,6 +879,13 @@ dem2d_status dem2d_scene_set_velocity_gradient(struct dem2d_scene *scene, const 
 // Copies the current cell matrix `h` (row-major, its columns the cell
 // vectors) into `h[4]`. `h` is borrowed for the call. Not thread-safe on
 // one scene.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
 //
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this
@@ -820,6 +897,13 @@ dem2d_status dem2d_scene_get_cell(struct dem2d_scene *scene, double *h);
 // `len` must be exactly `n` (`DEM2D_STATUS_LENGTH_MISMATCH` otherwise;
 // nothing written). `omega` is borrowed for the call. Not thread-safe on
 // one scene.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
 //
 // # Safety
 // Every non-NULL pointer must be valid for the reads and writes this

@@ -368,6 +368,13 @@ unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
 /// `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
 /// one scene.
 ///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
+///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
@@ -395,6 +402,13 @@ pub unsafe extern "C" fn dem2d_scene_add_disk(
 
 /// Number of particles, into `*len`. Not thread-safe on one scene.
 ///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
+///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
@@ -413,6 +427,13 @@ pub unsafe extern "C" fn dem2d_scene_len(scene: *mut dem2d_scene, len: *mut usiz
 
 /// Sets the velocity `(vx, vy)` and spin `omega` of particle `id`.
 /// Unknown id: `DEM2D_STATUS_INDEX_OUT_OF_RANGE`.
+///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
 ///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
@@ -442,6 +463,13 @@ pub unsafe extern "C" fn dem2d_scene_set_motion(
 /// measured. On error nothing is written and the scene is as before the
 /// step (see the Rust `Scene::step`). Not thread-safe on one scene.
 ///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
+///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
@@ -467,6 +495,13 @@ pub unsafe extern "C" fn dem2d_scene_step(
 /// The pair critical time step of the scene (two smallest masses), into
 /// `*dt`.
 ///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
+///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
@@ -490,6 +525,13 @@ pub unsafe extern "C" fn dem2d_scene_critical_time_step(
 /// `len` must be exactly `2 * n` (`DEM2D_STATUS_LENGTH_MISMATCH`
 /// otherwise; nothing written). `xy` is borrowed for the call.
 ///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
+///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
@@ -512,6 +554,13 @@ pub unsafe extern "C" fn dem2d_scene_get_positions(
 /// Copies fluctuating velocities into `v` as `vx0, vy0, ...` in id order;
 /// `len` must be `2 * n`.
 ///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
+///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
@@ -533,6 +582,13 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 
 /// The average contact stress (tension positive), row-major into
 /// `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
 ///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
@@ -561,6 +617,13 @@ pub unsafe extern "C" fn dem2d_scene_stress(
 /// histories. Errors leave the scene unchanged. `law` is borrowed for the
 /// call. Not thread-safe on one scene.
 ///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
+///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
@@ -586,6 +649,13 @@ pub unsafe extern "C" fn dem2d_scene_set_contact_law(
 /// `DEM2D_STATUS_NON_FINITE_INPUT`. `l` is borrowed for the call. Not
 /// thread-safe on one scene.
 ///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
+///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
@@ -605,6 +675,13 @@ pub unsafe extern "C" fn dem2d_scene_set_velocity_gradient(
 /// Copies the current cell matrix `h` (row-major, its columns the cell
 /// vectors) into `h[4]`. `h` is borrowed for the call. Not thread-safe on
 /// one scene.
+///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
 ///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
@@ -626,6 +703,13 @@ pub unsafe extern "C" fn dem2d_scene_get_cell(scene: *mut dem2d_scene, h: *mut f
 /// `len` must be exactly `n` (`DEM2D_STATUS_LENGTH_MISMATCH` otherwise;
 /// nothing written). `omega` is borrowed for the call. Not thread-safe on
 /// one scene.
+///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
 ///
 /// # Safety
 /// Every non-NULL pointer must be valid for the reads and writes this
