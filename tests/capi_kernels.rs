@@ -95,6 +95,7 @@ fn drift_forces_kick_reproduce_the_scene_step_bit_for_bit() {
     let dt = 0.05 * sc.critical_time_step();
     sc.step(dt).unwrap();
     let mut compared = 0;
+    let mut touching = 0;
     for _ in 0..40 {
         // The scene's committed state, in its internal order.
         let n = sc.len();
@@ -186,6 +187,7 @@ fn drift_forces_kick_reproduce_the_scene_step_bit_for_bit() {
             );
             assert_eq!(s, Status::Ok);
             assert_eq!(fs.contacts, st.contacts);
+            touching = touching.max(fs.contacts);
             let s = dem2d_integrate_kick(
                 &ip,
                 ms(&mut v),
@@ -228,6 +230,10 @@ fn drift_forces_kick_reproduce_the_scene_step_bit_for_bit() {
         compared += 1;
     }
     assert!(compared >= 30, "only {compared} steps without a rebuild");
+    assert!(
+        touching >= 10,
+        "only {touching} contacts: a weak comparison"
+    );
 
     // The critical step through C is the scene's.
     let im = sc.inverse_masses().to_vec();
