@@ -12,9 +12,15 @@
 #![allow(non_camel_case_types)]
 
 mod boundary;
+mod kernels;
 mod scene;
+mod types;
+mod voidcell;
 
+pub use kernels::*;
 pub use scene::*;
+pub use types::*;
+pub use voidcell::*;
 
 use crate::status::Status;
 
@@ -28,12 +34,12 @@ pub const DEM2D_VERSION_PATCH: u32 = 0;
 /// Writes the library's version.
 ///
 /// Ownership: the three pointers are borrowed for the call only; none may
-/// be NULL (`DEM2D_STATUS_NULL_POINTER`). Thread-safe.
+/// be NULL (`DEM2D_STATUS_NULL_POINTER`; nothing is written then).
+/// Thread-safe.
 ///
 /// # Safety
-/// Every non-NULL pointer must be valid for the reads and writes this
-/// documentation describes, for the duration of the call; a scene pointer
-/// must come from `dem2d_scene_new`.
+/// Every non-NULL pointer must be valid for writes of a `uint32_t` for the
+/// duration of the call.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_version(
     major: *mut u32,
@@ -105,6 +111,35 @@ mod tests {
             let c = unsafe { core::ffi::CStr::from_ptr(p) };
             assert_eq!(c.to_str().unwrap(), s.as_str());
         }
+    }
+
+    /// Every `extern "C"` body runs inside the boundary guard (the one
+    /// exception, `dem2d_status_str`, only indexes a static table).
+    #[test]
+    fn every_extern_fn_goes_through_the_guard() {
+        let files = [
+            include_str!("mod.rs"),
+            include_str!("scene.rs"),
+            include_str!("kernels.rs"),
+            include_str!("voidcell.rs"),
+        ];
+        let mut seen = 0;
+        for src in files {
+            for part in src.split("extern \"C\" fn ").skip(1) {
+                let name = part.split('(').next().unwrap();
+                if name == "dem2d_status_str" {
+                    continue;
+                }
+                let body = &part[part.find("-> Status {").expect(name) + 11..];
+                let first = body.trim_start();
+                assert!(
+                    first.starts_with("guard(") || first.starts_with("boundary::guard("),
+                    "{name} does not start with guard(...)"
+                );
+                seen += 1;
+            }
+        }
+        assert!(seen >= 28, "only {seen} functions found");
     }
 
     #[test]
