@@ -36,6 +36,23 @@ fn out_of_range_index() {
     assert_eq!(status(&s), Some(Status::IndexOutOfRange));
 }
 
+/// A hub with more contacts than the pairwise check handles (the sorted
+/// path): a duplicate among them is still found, in either orientation.
+#[test]
+fn duplicate_contacts_at_a_hub() {
+    let mut s = good();
+    for k in 1..16u32 {
+        s.contact(0, k, [1, 1], 0.0);
+    }
+    for k in 1..4u32 {
+        s.contact(0, k, [-1, 1], 0.0);
+    }
+    // No duplicate yet: the sorted path must not report one.
+    assert_ne!(status(&s), Some(Status::DuplicateContact));
+    s.contact(7, 0, [-1, -1], 0.0);
+    assert_eq!(status(&s), Some(Status::DuplicateContact));
+}
+
 #[test]
 fn duplicate_contacts_in_either_orientation() {
     let mut s = good();

@@ -9,10 +9,11 @@ use crate::status::{Result, Status};
 
 /// Scratch and output arrays of the filter.
 pub(crate) struct FilterWork<'a> {
-    /// Contact indices sorted by canonical key (duplicate check).
+    /// Contact indices bucketed by canonical key (duplicate check).
     pub order: &'a mut [u32],
     bearing: &'a mut [u32],
-    adj_off: &'a mut [u32],
+    /// CSR offsets of the adjacency (first the duplicate check's buckets).
+    pub adj_off: &'a mut [u32],
     adj: &'a mut [u32],
     deg: &'a mut [u32],
     edge_alive: &'a mut [u8],
@@ -65,8 +66,15 @@ fn canonical(pair: [u32; 2], n: Shift) -> (u32, u32, i64, i64) {
     }
 }
 
-/// Checks lengths, values, indices, shifts, self and duplicate contacts.
-pub(crate) fn validate(asm: &Assembly, threshold: Real, order: &mut [u32]) -> Result<()> {
+/// Checks lengths, values, indices, shifts, self and duplicate contacts;
+/// `order` (one per contact) and `offsets` (one per particle plus one) are
+/// scratch.
+pub(crate) fn validate(
+    asm: &Assembly,
+    threshold: Real,
+    order: &mut [u32],
+    offsets: &mut [u32],
+) -> Result<()> {
     let n_p = asm.positions.len();
     let n_c = asm.pairs.len();
     if asm.radii.len() != n_p
@@ -120,13 +128,50 @@ pub(crate) fn validate(asm: &Assembly, threshold: Real, order: &mut [u32]) -> Re
             return Err(Status::SelfContact);
         }
     }
-    for (k, o) in order.iter_mut().enumerate() {
-        *o = k as u32;
+    duplicates(asm, order, offsets)
+}
+
+/// `DuplicateContact` when two contacts have the same canonical key. The
+/// contacts are bucketed by their smaller particle (a counting sort, O(N))
+/// and compared within each bucket: pairwise for the few a particle usually
+/// has, by sorting beyond, so a hub of many contacts stays O(k log k).
+fn duplicates(asm: &Assembly, order: &mut [u32], offsets: &mut [u32]) -> Result<()> {
+    let first = |c: usize| {
+        let [i, j] = asm.pairs[c];
+        i.min(j) as usize
+    };
+    offsets.fill(0);
+    for c in 0..asm.pairs.len() {
+        offsets[first(c) + 1] += 1;
     }
+    for v in 1..offsets.len() {
+        offsets[v] += offsets[v - 1];
+    }
+    for c in 0..asm.pairs.len() {
+        let b = &mut offsets[first(c)];
+        order[*b as usize] = c as u32;
+        *b += 1;
+    }
+    // `offsets[v]` is now the end of bucket `v`, the start of bucket `v + 1`.
     let key = |c: u32| canonical(asm.pairs[c as usize], asm.shift(c as usize));
-    order.sort_unstable_by_key(|&c| key(c));
-    if order.windows(2).any(|w| key(w[0]) == key(w[1])) {
-        return Err(Status::DuplicateContact);
+    let mut start = 0usize;
+    for v in 0..offsets.len() - 1 {
+        let end = offsets[v] as usize;
+        let bucket = &mut order[start..end];
+        if bucket.len() > 16 {
+            bucket.sort_unstable_by_key(|&c| key(c));
+            if bucket.windows(2).any(|w| key(w[0]) == key(w[1])) {
+                return Err(Status::DuplicateContact);
+            }
+        } else {
+            for a in 0..bucket.len() {
+                let ka = key(bucket[a]);
+                if bucket[a + 1..].iter().any(|&c| key(c) == ka) {
+                    return Err(Status::DuplicateContact);
+                }
+            }
+        }
+        start = end;
     }
     Ok(())
 }
@@ -157,6 +202,7 @@ pub(crate) fn filter<'a>(
         w.deg[i as usize] += 1;
         w.deg[j as usize] += 1;
     }
+    w.adj_off[0] = 0;
     for v in 0..n_p {
         w.adj_off[v + 1] = w.adj_off[v] + w.deg[v];
     }

@@ -1,11 +1,12 @@
 //! The half-edge structure: the rotation system of the kept graph, with the
-//! half-edges leaving each node sorted counter-clockwise by `atan2` of
-//! their branch vectors.
+//! half-edges leaving each node sorted counter-clockwise by the direction
+//! angle of their branch vectors (compared through a pseudo-angle that
+//! orders exactly as `atan2`).
 
 use super::filter::Kept;
 use super::{ends, Assembly};
 use crate::arena::Arena;
-use crate::geom::{atan2, shift_vec, Mat2, Real, Vec2};
+use crate::geom::{shift_vec, Mat2, Real, Vec2};
 use crate::status::{Result, Status};
 
 /// Arrays of the rotation system.
@@ -69,6 +70,48 @@ impl HalfEdges<'_> {
     }
 }
 
+/// A strictly increasing function of the direction angle of `b` over
+/// `(-pi, pi]`, in `(-2, 2]`, without a transcendental function: the
+/// "diamond angle" `y / (|x| + |y|)` unfolded quadrant by quadrant. Two
+/// directions compare as their `atan2` do; `-0.0` for `y` counts as `+0.0`
+/// (the ray along negative `x` is at the top of the range, like `pi`).
+#[inline]
+pub(crate) fn pseudo_angle(b: Vec2) -> Real {
+    let (x, y) = (b.x, b.y);
+    let s = x.abs() + y.abs();
+    if y >= 0.0 {
+        if x >= 0.0 {
+            y / s
+        } else {
+            2.0 - y / s
+        }
+    } else if x < 0.0 {
+        -2.0 - y / s
+    } else {
+        y / s
+    }
+}
+
+/// Sorts the half-edges of one node by angle: insertion sort for the few a
+/// node usually has, the library sort beyond.
+#[inline]
+fn sort_by_angle(r: &mut [u32], angle: &[Real]) {
+    if r.len() > 16 {
+        r.sort_unstable_by(|a, b| angle[*a as usize].total_cmp(&angle[*b as usize]));
+        return;
+    }
+    for k in 1..r.len() {
+        let e = r[k];
+        let a = angle[e as usize];
+        let mut j = k;
+        while j > 0 && angle[r[j - 1] as usize] > a {
+            r[j] = r[j - 1];
+            j -= 1;
+        }
+        r[j] = e;
+    }
+}
+
 /// Builds the rotation system of the kept graph.
 pub(crate) fn build<'a>(
     asm: &Assembly,
@@ -96,18 +139,12 @@ pub(crate) fn build<'a>(
             // Two particles on the same spot: no embedding.
             return Err(Status::NonPlanarGraph);
         }
-        // atan2 in (-pi, pi]: -pi (from y = -0.0) is the same ray as pi.
-        let a = atan2(b.y, b.x);
-        w.angle[he as usize] = if a == -core::f64::consts::PI {
-            core::f64::consts::PI
-        } else {
-            a
-        };
+        w.angle[he as usize] = pseudo_angle(b);
     }
     let angle = &*w.angle;
     for v in 0..n_p {
         let r = &mut w.rot[w.rot_off[v] as usize..w.rot_off[v + 1] as usize];
-        r.sort_unstable_by(|a, b| angle[*a as usize].total_cmp(&angle[*b as usize]));
+        sort_by_angle(r, angle);
         // Two branch vectors along one ray overlap: not planar.
         if r.windows(2)
             .any(|p| angle[p[0] as usize] == angle[p[1] as usize])
@@ -125,4 +162,65 @@ pub(crate) fn build<'a>(
         rot: w.rot,
         slot: w.slot,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pseudo_angle;
+    use crate::geom::{atan2, Vec2};
+
+    /// The pseudo-angle orders directions exactly as `atan2` on `(-pi,
+    /// pi]` (with `-pi` folded onto `pi`), axes and signed zeros included.
+    /// (Directions within an ulp of `-pi`, which `atan2` rounds onto `-pi`
+    /// and so folds onto `pi`, the pseudo-angle keeps just above `-2`.)
+    #[test]
+    fn pseudo_angle_orders_as_atan2() {
+        let mut dirs = [Vec2::zeros(); 400];
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        for d in dirs.iter_mut().skip(12) {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let a = (s >> 11) as f64 / (1u64 << 53) as f64;
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let b = (s >> 11) as f64 / (1u64 << 53) as f64;
+            *d = Vec2::new(2.0 * a - 1.0, 2.0 * b - 1.0) * 1e3;
+        }
+        let axes = [
+            (1.0, 0.0),
+            (0.0, 1.0),
+            (-1.0, 0.0),
+            (0.0, -1.0),
+            (-1.0, -0.0),
+            (1.0, -0.0),
+            (1.0, 1.0),
+            (-1.0, 1.0),
+            (-1.0, -1.0),
+            (1.0, -1.0),
+            (-1.0, 1e-300),
+            (-1.0, -1e-12),
+        ];
+        for (d, (x, y)) in dirs.iter_mut().zip(axes) {
+            *d = Vec2::new(x, y);
+        }
+        let angle = |d: &Vec2| {
+            let a = atan2(d.y, d.x);
+            if a == -core::f64::consts::PI {
+                core::f64::consts::PI
+            } else {
+                a
+            }
+        };
+        for p in &dirs {
+            for q in &dirs {
+                assert_eq!(
+                    angle(p).partial_cmp(&angle(q)),
+                    pseudo_angle(*p).partial_cmp(&pseudo_angle(*q)),
+                    "{p:?} {q:?}"
+                );
+            }
+        }
+    }
 }

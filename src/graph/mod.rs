@@ -265,7 +265,12 @@ pub(crate) fn build_in<'a>(
     force_threshold: Real,
     work: GraphWork<'a>,
 ) -> Result<ParticleGraph<'a>> {
-    filter::validate(assembly, force_threshold, work.filter.order)?;
+    filter::validate(
+        assembly,
+        force_threshold,
+        work.filter.order,
+        work.filter.adj_off,
+    )?;
     let mut report = GraphReport {
         contacts_in: assembly.pairs.len() as u32,
         ..GraphReport::default()
