@@ -135,6 +135,51 @@ impl<'a> ClusterWork<'a> {
     }
 }
 
+/// The radius below which half of the disks' area `sum r^2` lies (the
+/// smallest `r` whose cumulative area, smallest first, reaches half),
+/// by weighted quickselect in O(n); `parts` is reordered.
+fn weighted_median_radius(parts: &mut [u32], radii: &[Real]) -> Real {
+    if parts.is_empty() {
+        return 0.0;
+    }
+    let w = |v: u32| radii[v as usize] * radii[v as usize];
+    let key = |a: &u32, b: &u32| {
+        radii[*a as usize]
+            .total_cmp(&radii[*b as usize])
+            .then(a.cmp(b))
+    };
+    let total: Real = parts.iter().map(|v| w(*v)).sum();
+    // Invariant: the answer lies in `s`, and `below` is the area of the
+    // disks smaller than everything in `s`.
+    let mut s = parts;
+    let mut below = 0.0;
+    loop {
+        if s.len() <= 16 {
+            s.sort_unstable_by(key);
+            let mut acc = below;
+            for v in s.iter() {
+                acc += w(*v);
+                if acc >= 0.5 * total {
+                    return radii[*v as usize];
+                }
+            }
+            return radii[s[s.len() - 1] as usize];
+        }
+        let mid = s.len() / 2;
+        let (lo, pivot, _) = s.select_nth_unstable_by(mid, key);
+        let lo_area: Real = lo.iter().map(|v| w(*v)).sum();
+        let p = *pivot;
+        if below + lo_area >= 0.5 * total {
+            s = &mut s[..mid];
+        } else if below + lo_area + w(p) >= 0.5 * total {
+            return radii[p as usize];
+        } else {
+            below += lo_area + w(p);
+            s = &mut s[mid + 1..];
+        }
+    }
+}
+
 /// `ceil(fraction * n)`, clamped to `n`.
 fn count_of(fraction: Real, n: usize) -> usize {
     let k = fraction * n as Real;
@@ -172,13 +217,33 @@ pub(crate) fn structures<'a>(
     for (k, o) in order.iter_mut().enumerate() {
         *o = k as u32;
     }
-    order.sort_unstable_by(|a, b| {
+    let by_rate = |a: &u32, b: &u32| {
         cells.d_norm[*a as usize]
             .total_cmp(&cells.d_norm[*b as usize])
             .then(a.cmp(b))
-    });
+    };
     let mut stats = StructureStats::default();
     let n_ext = count_of(opts.extreme_fraction, nf);
+    let n_rigid = count_of(opts.rigid_fraction, nf);
+    // Only sets are needed (the most deforming `n_ext`, the least deforming
+    // `n_ext` and `n_rigid`): nested selections instead of a sort, O(F).
+    // The key (rate, index) is a total order, so the sets are unique.
+    let m = n_ext.max(n_rigid);
+    if m + n_ext <= nf {
+        if n_ext > 0 {
+            order.select_nth_unstable_by(nf - n_ext, by_rate);
+        }
+        let low = &mut order[..nf - n_ext];
+        if m < low.len() {
+            low.select_nth_unstable_by(m, by_rate);
+        }
+        let k = n_ext.min(n_rigid);
+        if k < m {
+            low[..m].select_nth_unstable_by(k, by_rate);
+        }
+    } else {
+        order.sort_unstable_by(by_rate);
+    }
     if n_ext > 0 {
         let mean_val = |s: &[u32]| {
             s.iter()
@@ -191,7 +256,6 @@ pub(crate) fn structures<'a>(
     }
 
     // Nearly rigid cells, joined across shared edges (union-find).
-    let n_rigid = count_of(opts.rigid_fraction, nf);
     stats.rigid_cells = n_rigid as u32;
     let parent = &mut w.parent[..nf];
     let cc = &mut w.cell_cluster[..nf];
@@ -267,22 +331,7 @@ pub(crate) fn structures<'a>(
     stats.d50 = if opts.d50 > 0.0 {
         opts.d50
     } else {
-        parts.sort_unstable_by(|a, b| radii[*a as usize].total_cmp(&radii[*b as usize]));
-        let total: Real = parts
-            .iter()
-            .map(|v| radii[*v as usize] * radii[*v as usize])
-            .sum();
-        let mut acc = 0.0;
-        let mut d = 0.0;
-        for v in parts.iter() {
-            let r = radii[*v as usize];
-            acc += r * r;
-            d = 2.0 * r;
-            if acc >= 0.5 * total {
-                break;
-            }
-        }
-        d
+        2.0 * weighted_median_radius(parts, radii)
     };
     for c in clusters.iter_mut() {
         c.mean_valence /= c.cells as Real;
@@ -332,13 +381,18 @@ pub(crate) fn structures<'a>(
 
     // Fastest rotating particles.
     let spins = cells.spins;
-    parts.sort_unstable_by(|a, b| {
+    let faster = |a: &u32, b: &u32| {
         spins[*b as usize]
             .abs()
             .total_cmp(&spins[*a as usize].abs())
             .then(a.cmp(b))
-    });
+    };
     let n_fast = count_of(opts.fastest_fraction, n_kept);
+    // Select the fastest, then order only them.
+    if n_fast < parts.len() {
+        parts.select_nth_unstable_by(n_fast, faster);
+    }
+    parts[..n_fast].sort_unstable_by(faster);
     Structures {
         cell_cluster: cc,
         clusters,
