@@ -155,8 +155,8 @@ fn duplicates(asm: &Assembly, order: &mut [u32], offsets: &mut [u32]) -> Result<
     // `offsets[v]` is now the end of bucket `v`, the start of bucket `v + 1`.
     let key = |c: u32| canonical(asm.pairs[c as usize], asm.shift(c as usize));
     let mut start = 0usize;
-    for v in 0..offsets.len() - 1 {
-        let end = offsets[v] as usize;
+    for &end in &offsets[..offsets.len() - 1] {
+        let end = end as usize;
         let bucket = &mut order[start..end];
         if bucket.len() > 16 {
             bucket.sort_unstable_by_key(|&c| key(c));

@@ -142,12 +142,29 @@ impl BiaxialRun {
     /// On a step error the scene is at its last good state, the velocity
     /// gradient is zero and the increment is not counted.
     pub fn increment(&mut self, scene: &mut Scene, dt: Real) -> Result<IncrementRecord> {
-        let r = self.run_increment(scene, dt);
+        self.increment_observed(scene, dt, |_, _| {})
+    }
+
+    /// [`BiaxialRun::increment`], calling `during(scene, i)` after apply
+    /// step `i` (the scene then moves at the loading rate, with the cell's
+    /// velocity gradient set: the state to take velocities from).
+    pub fn increment_observed<F: FnMut(&Scene, u32)>(
+        &mut self,
+        scene: &mut Scene,
+        dt: Real,
+        during: F,
+    ) -> Result<IncrementRecord> {
+        let r = self.run_increment(scene, dt, during);
         scene.set_velocity_gradient(Mat2::zeros())?;
         r
     }
 
-    fn run_increment(&mut self, scene: &mut Scene, dt: Real) -> Result<IncrementRecord> {
+    fn run_increment<F: FnMut(&Scene, u32)>(
+        &mut self,
+        scene: &mut Scene,
+        dt: Real,
+        mut during: F,
+    ) -> Result<IncrementRecord> {
         let pr = self.program;
         let k = self.done + 1;
         let h22_target = self.h0[(1, 1)] * (1.0 - self.programmed_strain(k));
@@ -161,6 +178,7 @@ impl BiaxialRun {
             scene.set_velocity_gradient(Mat2::new(l11, 0.0, 0.0, l22))?;
             scene.step(dt)?;
             steps += 1;
+            during(scene, i);
         }
         let eq = pr.equilibrium;
         let mut settled = 0u64;

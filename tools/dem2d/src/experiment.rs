@@ -2,7 +2,7 @@
 //! biaxial compression with snapshots, through the kernel's protocols.
 
 use crate::scene_file::SceneFile;
-use crate::snapshot::{analyse, Analysis, State};
+use crate::snapshot::{analyse, analyse_motion, Analysis, State};
 use dem2d::cell::Cell;
 use dem2d::contact::LinearCoulomb;
 use dem2d::geom::{Real, Vec2};
@@ -344,10 +344,37 @@ pub fn load(
     obs.phase("biaxial compression", total);
     let mut since = 0u64;
     while l.run.done < total {
+        // The first increment after a snapshot's start also gives the
+        // velocity field, mid-way through its loading.
+        let velocity_snapshot = windows.iter().any(|&(a, _)| a == l.run.done);
+        let mid = sf.loading.apply_steps / 2;
+        let mut moving: Option<(State, dem2d::geom::Mat2)> = None;
+        let start_strain = l.run.done as Real * inc;
         let rec = l
             .run
-            .increment(&mut l.scene, l.dt)
+            .increment_observed(&mut l.scene, l.dt, |sc, i| {
+                if velocity_snapshot && i == mid {
+                    moving = Some((State::capture(sc, start_strain), sc.cell().l));
+                }
+            })
             .map_err(err("biaxial increment"))?;
+        if let Some((st, lc)) = moving {
+            let u: Vec<Vec2> = st.v.iter().zip(&st.x).map(|(v, x)| v + lc * x).collect();
+            let sn = &sf.snapshots;
+            let mut an = analyse_motion(
+                &st,
+                u,
+                st.omega.clone(),
+                lc,
+                start_strain,
+                sn.beta_degrees,
+                sn.rigid_fraction,
+                sn.fast_fraction,
+            )?;
+            an.velocities = true;
+            let lines = (ctl.on_snapshot)(&an)?;
+            l.snapshot_lines.extend(lines);
+        }
         l.steps += rec.steps;
         let k = rec.index;
         let s = rec.stress;

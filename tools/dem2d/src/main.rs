@@ -234,13 +234,18 @@ fn snapshot_writer<'a>(
 ) -> impl FnMut(&snapshot::Analysis) -> Result<Vec<String>, String> + 'a {
     move |a| {
         let name = format!("snapshot_{:.4}pct", 100.0 * a.start.strain);
-        let sd = dir.join(&name);
+        let mut sd = dir.join(&name);
+        let strain = if a.velocities {
+            sd = sd.join("velocity");
+            format!("velocities at strain {:.4} %", 100.0 * a.start.strain)
+        } else {
+            format!(
+                "strain {:.3} % to {:.3} %",
+                100.0 * a.start.strain,
+                100.0 * a.end_strain
+            )
+        };
         std::fs::create_dir_all(&sd).map_err(|e| format!("{}: {e}", sd.display()))?;
-        let strain = format!(
-            "strain {:.3} % to {:.3} %",
-            100.0 * a.start.strain,
-            100.0 * a.end_strain
-        );
         write_snapshot(&sd, a, sf.snapshots.beta_degrees, &strain)?;
         Ok(snapshot_lines(a))
     }
@@ -338,18 +343,30 @@ fn finish(
 
 fn snapshot_lines(a: &snapshot::Analysis) -> Vec<String> {
     let [nodes, edges, cells, rattlers] = a.counts;
+    let what = if a.velocities {
+        format!(
+            "velocities during the increment after {:.3} %",
+            100.0 * a.start.strain
+        )
+    } else {
+        format!(
+            "snapshot {:.3} % to {:.3} %",
+            100.0 * a.start.strain,
+            100.0 * a.end_strain
+        )
+    };
     let mut v = vec![format!(
-        "snapshot {:.3} % to {:.3} %: {} load-bearing particles ({} rattlers), {} contacts, {} void cells",
-        100.0 * a.start.strain,
-        100.0 * a.end_strain,
-        nodes,
-        rattlers,
-        edges,
-        cells
+        "{what}: {} load-bearing particles ({} rattlers), {} contacts, {} void cells",
+        nodes, rattlers, edges, cells
     )];
     let l = a.mean_gradient;
     v.push(format!(
-        "    mean displacement gradient [[{:.3e}, {:.3e}], [{:.3e}, {:.3e}]]",
+        "    mean {} gradient [[{:.3e}, {:.3e}], [{:.3e}, {:.3e}]]",
+        if a.velocities {
+            "velocity"
+        } else {
+            "displacement"
+        },
         l[(0, 0)],
         l[(0, 1)],
         l[(1, 0)],

@@ -94,6 +94,9 @@ pub struct CellRow {
 pub struct Analysis {
     /// The state at the start.
     pub start: State,
+    /// The motion is the velocity field of `start` (rates), not the
+    /// displacements to a later state.
+    pub velocities: bool,
     /// Vertical strain at the end of the interval.
     pub end_strain: Real,
     /// Displacements of the particles over the interval (id order).
@@ -265,6 +268,7 @@ pub fn analyse_motion(
     }
     Ok(Analysis {
         start: a.clone(),
+        velocities: false,
         end_strain,
         displacement: disp.clone(),
         rotation: rot.clone(),

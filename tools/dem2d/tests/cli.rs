@@ -70,6 +70,12 @@ fn a_tiny_scene_runs_end_to_end_and_its_outputs_parse() {
     assert!(!cells.is_empty());
     let (_, parts) = csv(&snap.join("particles.csv"));
     assert_eq!(parts.len(), 120);
+    // The velocity field of the loading increment after the snapshot start.
+    let (vh, vcells) = csv(&snap.join("velocity/cells.csv"));
+    assert_eq!(vh, ch);
+    assert!(!vcells.is_empty());
+    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
+    assert!(summary.contains("mean velocity gradient"), "{summary}");
     let vtk = std::fs::read_to_string(snap.join("cells.vtk")).unwrap();
     assert!(vtk.starts_with("# vtk DataFile Version 3.0\n"));
     let polys = vtk
