@@ -15,7 +15,7 @@
 //! `dv . t - rho_i w_i - rho_j w_j`.
 
 use crate::contact::{ContactKinematics, ContactLaw};
-use crate::geom::{shift_vec, sqrt, Mat2, Real, Shift, Vec2};
+use crate::geom::{sqrt, Mat2, Real, Shift, Vec2};
 use crate::status::{Result, Status};
 use crate::wall::Wall;
 
@@ -73,14 +73,20 @@ impl ForceStats {
     }
 }
 
+/// Largest history length ([`ContactLaw::HISTORY`]) the force loops
+/// support.
+pub const MAX_HISTORY: usize = 4;
+
 /// Contact forces for a half pair list (each pair once).
 ///
 /// `pairs[p] = [i, j]` with image shift `shifts[p]`; histories are
 /// `L::HISTORY` values per pair in `hist`, updated in place (zeroed when a
-/// contact is open); `pair_force[p]` receives `[fn, ft]` (zero when open). Indices must be
-/// valid (the C layer checks them). Returns [`Status::OverlapTooLarge`]
-/// when an overlap exceeds the frame's limit; what was written is then
-/// garbage to the caller.
+/// contact is open); `pair_force[p]` receives `[fn, ft]` (zero when open).
+/// Returns [`Status::LengthMismatch`] when an array is shorter than the
+/// pair list or the bodies need, [`Status::IndexOutOfRange`] for a pair
+/// index beyond the bodies, and [`Status::OverlapTooLarge`] when an
+/// overlap exceeds the frame's limit; what was written is then garbage to
+/// the caller.
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces<L: ContactLaw>(
     law: &L,
@@ -93,19 +99,119 @@ pub fn pair_forces<L: ContactLaw>(
     force: &mut [Vec2],
     torque: &mut [Real],
 ) -> Result<ForceStats> {
+    pair_loop::<L, false>(
+        law,
+        b,
+        fr,
+        pairs,
+        shifts,
+        &[],
+        hist,
+        pair_force,
+        force,
+        torque,
+    )
+}
+
+/// [`pair_forces`] reading the histories of the previous step from
+/// `hist_old` and writing the new ones to `hist` (no copy between the
+/// buffers of a transactional step).
+#[allow(clippy::too_many_arguments)]
+pub fn pair_forces_from<L: ContactLaw>(
+    law: &L,
+    b: &Bodies,
+    fr: &Frame,
+    pairs: &[[u32; 2]],
+    shifts: &[Shift],
+    hist_old: &[Real],
+    hist: &mut [Real],
+    pair_force: &mut [[Real; 2]],
+    force: &mut [Vec2],
+    torque: &mut [Real],
+) -> Result<ForceStats> {
+    if hist_old.len() < pairs.len() * L::HISTORY {
+        return Err(Status::LengthMismatch);
+    }
+    pair_loop::<L, true>(
+        law, b, fr, pairs, shifts, hist_old, hist, pair_force, force, torque,
+    )
+}
+
+/// The pair loop. With `SPLIT` the old histories come from `hist_old`,
+/// otherwise from `hist` itself. Every array is cut to the length the loop
+/// indexes, and every pair index is checked against the body count once, so
+/// the compiler drops the per-access bounds checks.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn pair_loop<L: ContactLaw, const SPLIT: bool>(
+    law: &L,
+    b: &Bodies,
+    fr: &Frame,
+    pairs: &[[u32; 2]],
+    shifts: &[Shift],
+    hist_old: &[Real],
+    hist: &mut [Real],
+    pair_force: &mut [[Real; 2]],
+    force: &mut [Vec2],
+    torque: &mut [Real],
+) -> Result<ForceStats> {
+    const { assert!(L::HISTORY <= MAX_HISTORY) };
     let hl = L::HISTORY;
+    let n = b.x.len();
+    let np = pairs.len();
+    let weighted = fr.eval_weight != 0.0;
+    if shifts.len() < np
+        || hist.len() < np * hl
+        || pair_force.len() < np
+        || b.v.len() < n
+        || (weighted && b.v_eval.len() < n)
+        || b.omega.len() < n
+        || b.radius.len() < n
+        || b.inv_mass.len() < n
+        || force.len() < n
+        || torque.len() < n
+    {
+        return Err(Status::LengthMismatch);
+    }
+    let (x, v, omega, radius, inv_mass) = (
+        &b.x[..n],
+        &b.v[..n],
+        &b.omega[..n],
+        &b.radius[..n],
+        &b.inv_mass[..n],
+    );
+    let v_eval = if weighted { &b.v_eval[..n] } else { &[] };
+    let (force, torque) = (&mut force[..n], &mut torque[..n]);
+    let (shifts, pair_force) = (&shifts[..np], &mut pair_force[..np]);
+    let (h00, h01, h10, h11) = (fr.h[(0, 0)], fr.h[(0, 1)], fr.h[(1, 0)], fr.h[(1, 1)]);
+    let (l00, l01, l10, l11) = (fr.l[(0, 0)], fr.l[(0, 1)], fr.l[(1, 0)], fr.l[(1, 1)]);
     let mut st = ForceStats::default();
-    for (p, (pair, n)) in pairs.iter().zip(shifts).enumerate() {
-        let i = pair[0] as usize;
-        let j = pair[1] as usize;
-        let ri = b.radius[i];
-        let rj = b.radius[j];
-        let branch = b.x[j] + shift_vec(&fr.h, *n) - b.x[i];
-        let d2 = branch.x * branch.x + branch.y * branch.y;
+    for p in 0..np {
+        let [i, j] = pairs[p];
+        let (i, j) = (i as usize, j as usize);
+        if i >= n || j >= n {
+            return Err(Status::IndexOutOfRange);
+        }
+        let ri = radius[i];
+        let rj = radius[j];
+        let sh = shifts[p];
+        let (xi, xj) = (x[i], x[j]);
+        // b = (x_j + h n) - x_i; an interior pair (n = 0) adds nothing.
+        let (bx, by) = if sh == [0, 0] {
+            (xj.x - xi.x, xj.y - xi.y)
+        } else {
+            let (n0, n1) = (sh[0] as Real, sh[1] as Real);
+            (
+                (xj.x + (h00 * n0 + h01 * n1)) - xi.x,
+                (xj.y + (h10 * n0 + h11 * n1)) - xi.y,
+            )
+        };
+        let d2 = bx * bx + by * by;
         let rs = ri + rj;
-        let hp = &mut hist[p * hl..(p + 1) * hl];
         if d2 >= rs * rs {
-            hp.fill(0.0);
+            for v in &mut hist[p * hl..(p + 1) * hl] {
+                *v = 0.0;
+            }
             pair_force[p] = [0.0, 0.0];
             continue;
         }
@@ -119,28 +225,44 @@ pub fn pair_forces<L: ContactLaw>(
         if ratio > st.max_overlap_ratio {
             st.max_overlap_ratio = ratio;
         }
-        let nrm = branch / d;
-        let tan = Vec2::new(-nrm.y, nrm.x);
+        let (nx, ny) = (bx / d, by / d);
+        // t = perp(n) = (-ny, nx).
         let rho_i = ri - 0.5 * delta;
         let rho_j = rj - 0.5 * delta;
-        let dv = b.v[j] - b.v[i] + fr.l * branch;
-        let mut dve = dv;
-        if fr.eval_weight != 0.0 {
-            dve += (b.v_eval[j] - b.v_eval[i]) * fr.eval_weight;
+        let (vi, vj) = (v[i], v[j]);
+        let dvx = (vj.x - vi.x) + (l00 * bx + l01 * by);
+        let dvy = (vj.y - vi.y) + (l10 * bx + l11 * by);
+        let (mut dvex, mut dvey) = (dvx, dvy);
+        if weighted {
+            let (ei, ej) = (v_eval[i], v_eval[j]);
+            dvex += (ej.x - ei.x) * fr.eval_weight;
+            dvey += (ej.y - ei.y) * fr.eval_weight;
         }
-        let inv_m = b.inv_mass[i] + b.inv_mass[j];
+        let inv_m = inv_mass[i] + inv_mass[j];
         let k = ContactKinematics {
             overlap: delta,
-            normal_velocity: dve.dot(&nrm),
-            tangential_velocity: dv.dot(&tan) - rho_i * b.omega[i] - rho_j * b.omega[j],
+            normal_velocity: dvex * nx + dvey * ny,
+            tangential_velocity: (dvx * -ny + dvy * nx) - rho_i * omega[i] - rho_j * omega[j],
             effective_mass: if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 },
             dt: fr.dt,
         };
-        let c = law.force(&k, hp);
+        let mut hbuf = [0.0; MAX_HISTORY];
+        let hb = &mut hbuf[..hl];
+        if SPLIT {
+            hb.copy_from_slice(&hist_old[p * hl..(p + 1) * hl]);
+        } else {
+            hb.copy_from_slice(&hist[p * hl..(p + 1) * hl]);
+        }
+        let c = law.force(&k, hb);
+        hist[p * hl..(p + 1) * hl].copy_from_slice(hb);
         pair_force[p] = [c.normal, c.tangential];
-        let fj = nrm * c.normal + tan * c.tangential;
-        force[i] -= fj;
-        force[j] += fj;
+        // f_j = fn n + ft t.
+        let fx = nx * c.normal + -ny * c.tangential;
+        let fy = ny * c.normal + nx * c.tangential;
+        force[i].x -= fx;
+        force[i].y -= fy;
+        force[j].x += fx;
+        force[j].y += fy;
         torque[i] -= rho_i * c.tangential;
         torque[j] -= rho_j * c.tangential;
         st.contacts += 1;

@@ -47,6 +47,10 @@ struct Static<'a> {
     radius: &'a mut [Real],
     inv_mass: &'a mut [Real],
     inv_inertia: &'a mut [Real],
+    /// `1 / inv_mass` and `1 / inv_inertia`, kept so that the step divides
+    /// nothing per particle.
+    mass: &'a mut [Real],
+    inertia: &'a mut [Real],
     id: &'a mut [u32],
     x_ref: &'a mut [Vec2],
 }
@@ -116,6 +120,8 @@ fn statics<'a>(a: &mut Arena<'a>, n: usize) -> Result<Static<'a>> {
         radius: a.take(n)?,
         inv_mass: a.take(n)?,
         inv_inertia: a.take(n)?,
+        mass: a.take(n)?,
+        inertia: a.take(n)?,
         id: a.take(n)?,
         x_ref: a.take(n)?,
     })
@@ -325,6 +331,8 @@ impl<'a> Scene<'a> {
         st.radius[k] = d.radius;
         st.inv_mass[k] = 1.0 / mass;
         st.inv_inertia[k] = 2.0 / (mass * d.radius * d.radius);
+        st.mass[k] = 1.0 / st.inv_mass[k];
+        st.inertia[k] = 1.0 / st.inv_inertia[k];
         st.id[k] = k as u32;
         st.x_ref[k] = d.x;
         self.n += 1;

@@ -4,7 +4,7 @@
 use super::{Dynamic, Scene};
 use crate::cell::BinGrid;
 use crate::contact::ContactLaw;
-use crate::forces::{pair_forces, wall_forces, Bodies, ForceStats, Frame};
+use crate::forces::{pair_forces, pair_forces_from, wall_forces, Bodies, ForceStats, Frame};
 use crate::geom::{inverse, norm, singular_values, Mat2, Real, Vec2};
 use crate::integrate::Damping;
 use crate::neighbor::{build_pairs, build_wall_pairs, find_pair, list_still_valid, sort_by_bin};
@@ -102,8 +102,8 @@ impl<'a> Scene<'a> {
         if rebuild {
             self.rebuild_into_next()?;
         } else {
-            let np = self.s.list.len * hl;
-            self.s.vals_nxt.hist[..np].copy_from_slice(&self.s.vals.hist[..np]);
+            // Pair histories are read from the committed buffer by the force
+            // loop itself; only the few wall histories are copied.
             let nwp = self.s.wpairs.len * hl;
             self.s.vals_nxt.wall_hist[..nwp].copy_from_slice(&self.s.vals.wall_hist[..nwp]);
         }
@@ -136,34 +136,65 @@ impl<'a> Scene<'a> {
         {
             let src: &Dynamic = &s.cur;
             let dst: &mut Dynamic = &mut s.nxt;
-            let acc = &mut s.scratch.acc;
-            let acc_w = &mut s.scratch.acc_w;
-            for k in 0..n {
-                let o = match perm {
-                    Some(pm) => pm[k] as usize,
-                    None => k,
-                };
-                let a = src.f[o] * stat.inv_mass[k];
-                let alpha = src.torque[o] * stat.inv_inertia[k];
-                let vd = src.v[o] + a * (c_pre * dt);
-                let wd = src.omega[o] + alpha * (c_pre * dt);
-                let x = origin + m * (x_src[k] - origin) + vd * dt;
-                dst.x[k] = x;
-                dst.v[k] = vd;
-                dst.theta[k] = src.theta[o] + wd * dt;
-                dst.omega[k] = wd;
-                if keep_acc {
-                    acc[k] = a * dt;
-                    acc_w[k] = alpha * dt;
+            // Every array cut to `n`: the compiler then drops the bounds
+            // checks of the loop without a rebuild (source index `k`).
+            let (sv, sth, sw, sf, st) = (
+                &src.v[..n],
+                &src.theta[..n],
+                &src.omega[..n],
+                &src.f[..n],
+                &src.torque[..n],
+            );
+            let (dx_, dv, dth, dw, df, dt_) = (
+                &mut dst.x[..n],
+                &mut dst.v[..n],
+                &mut dst.theta[..n],
+                &mut dst.omega[..n],
+                &mut dst.f[..n],
+                &mut dst.torque[..n],
+            );
+            let (im, ii) = (&stat.inv_mass[..n], &stat.inv_inertia[..n]);
+            let acc = &mut s.scratch.acc[..n];
+            let acc_w = &mut s.scratch.acc_w[..n];
+            let (x_src, x_ref) = (&x_src[..n], &x_ref[..n]);
+            let pre = c_pre * dt;
+            macro_rules! drift {
+                ($k:ident, $o:expr) => {{
+                    let o = $o;
+                    let a = sf[o] * im[$k];
+                    let alpha = st[o] * ii[$k];
+                    let vd = sv[o] + a * pre;
+                    let wd = sw[o] + alpha * pre;
+                    let x = origin + m * (x_src[$k] - origin) + vd * dt;
+                    dx_[$k] = x;
+                    dv[$k] = vd;
+                    dth[$k] = sth[o] + wd * dt;
+                    dw[$k] = wd;
+                    if keep_acc {
+                        acc[$k] = a * dt;
+                        acc_w[$k] = alpha * dt;
+                    }
+                    df[$k] = Vec2::zeros();
+                    dt_[$k] = 0.0;
+                    let d = x - (origin + f_ref * (x_ref[$k] - origin));
+                    let d2 = d.x * d.x + d.y * d.y;
+                    if d2 > delta_max {
+                        delta_max = d2;
+                    }
+                    check += x.x + x.y + vd.x + vd.y + wd;
+                }};
+            }
+            match perm {
+                Some(pm) => {
+                    for k in 0..n {
+                        drift!(k, pm[k] as usize);
+                    }
                 }
-                dst.f[k] = Vec2::zeros();
-                dst.torque[k] = 0.0;
-                let dx = x - (origin + f_ref * (x_ref[k] - origin));
-                let d2 = dx.x * dx.x + dx.y * dx.y;
-                if d2 > delta_max {
-                    delta_max = d2;
+                None => {
+                    for k in 0..n {
+                        drift!(k, k);
+                    }
                 }
-                check += x.x + x.y + dst.v[k].x + dst.v[k].y + dst.omega[k];
             }
         }
         let delta_max = crate::geom::sqrt(delta_max);
@@ -202,6 +233,13 @@ impl<'a> Scene<'a> {
             radius: &stat.radius[..n],
             inv_mass: &stat.inv_mass[..n],
         };
+        // Without a rebuild the histories of the committed step are read in
+        // place; a rebuild has transferred them into `vals_nxt` already.
+        let hist_old: Option<&[Real]> = if rebuild {
+            None
+        } else {
+            Some(&s.vals.hist[..np * hl])
+        };
         let vals = &mut s.vals_nxt;
         vals.wall_total[..nw].fill(Vec2::zeros());
         let f_tmp = (&mut dst.f[..n], &mut dst.torque[..n]);
@@ -213,6 +251,7 @@ impl<'a> Scene<'a> {
                     &bodies,
                     &frame,
                     (&pairs[..np], &shifts[..np]),
+                    hist_old,
                     wpairs,
                     &s.walls_nxt[..nw],
                     vals,
@@ -245,37 +284,49 @@ impl<'a> Scene<'a> {
         let mut ke_t = 0.0;
         let mut ke_r = 0.0;
         let mut check: Real = 0.0;
-        for k in 0..n {
-            let im = stat.inv_mass[k];
-            let ii = stat.inv_inertia[k];
-            let mass = 1.0 / im;
-            let inertia = 1.0 / ii;
-            let f = dst.f[k] + g * mass;
-            unbalanced += crate::geom::sqrt(f.x * f.x + f.y * f.y + 0.0);
-            let mut vd = dst.v[k];
-            let mut wd = dst.omega[k];
-            let (mut ve, mut we) = (vd, wd);
-            if keep_acc {
-                let (a, aw) = (s.scratch.acc[k], s.scratch.acc_w[k]);
-                ve += a * co.eval;
-                we += aw * co.eval;
-                vd += a * co.kick;
-                wd += aw * co.kick;
+        {
+            let (df, dtq, dv, dw) = (
+                &mut dst.f[..n],
+                &mut dst.torque[..n],
+                &mut dst.v[..n],
+                &mut dst.omega[..n],
+            );
+            let (ims, iis) = (&stat.inv_mass[..n], &stat.inv_inertia[..n]);
+            let (masses, inertias) = (&stat.mass[..n], &stat.inertia[..n]);
+            let (acc, acc_w) = (&s.scratch.acc[..n], &s.scratch.acc_w[..n]);
+            let c_new_dt = c_new * dt;
+            for k in 0..n {
+                let im = ims[k];
+                let ii = iis[k];
+                let mass = masses[k];
+                let inertia = inertias[k];
+                let f = df[k] + g * mass;
+                unbalanced += crate::geom::sqrt(f.x * f.x + f.y * f.y + 0.0);
+                let mut vd = dv[k];
+                let mut wd = dw[k];
+                let (mut ve, mut we) = (vd, wd);
+                if keep_acc {
+                    let (a, aw) = (acc[k], acc_w[k]);
+                    ve += a * co.eval;
+                    we += aw * co.eval;
+                    vd += a * co.kick;
+                    wd += aw * co.kick;
+                }
+                let fd = Vec2::new(damp.apply(f.x, ve.x, mass), damp.apply(f.y, ve.y, mass));
+                let td = damp.apply(dtq[k], we, inertia);
+                df[k] = fd;
+                dtq[k] = td;
+                let v = vd + fd * (c_new_dt * im);
+                let w = wd + td * (c_new_dt * ii);
+                dv[k] = v;
+                dw[k] = w;
+                let v2 = v.x * v.x + v.y * v.y;
+                ke_t += 0.5 * mass * v2;
+                ke_r += 0.5 * inertia * w * w;
+                v_max = v_max.max(v2);
+                a_max = a_max.max((fd.x * fd.x + fd.y * fd.y) * im * im);
+                check += v.x + v.y + w + fd.x + fd.y + td;
             }
-            let fd = Vec2::new(damp.apply(f.x, ve.x, mass), damp.apply(f.y, ve.y, mass));
-            let td = damp.apply(dst.torque[k], we, inertia);
-            dst.f[k] = fd;
-            dst.torque[k] = td;
-            let v = vd + fd * (c_new * dt * im);
-            let w = wd + td * (c_new * dt * ii);
-            dst.v[k] = v;
-            dst.omega[k] = w;
-            let v2 = v.x * v.x + v.y * v.y;
-            ke_t += 0.5 * mass * v2;
-            ke_r += 0.5 * inertia * w * w;
-            v_max = v_max.max(v2);
-            a_max = a_max.max((fd.x * fd.x + fd.y * fd.y) * im * im);
-            check += v.x + v.y + w + fd.x + fd.y + td;
         }
         if !check.is_finite() {
             return Err(Status::NonFiniteState);
@@ -365,6 +416,8 @@ impl<'a> Scene<'a> {
             s.stat_nxt.radius[k] = s.stat.radius[o];
             s.stat_nxt.inv_mass[k] = s.stat.inv_mass[o];
             s.stat_nxt.inv_inertia[k] = s.stat.inv_inertia[o];
+            s.stat_nxt.mass[k] = s.stat.mass[o];
+            s.stat_nxt.inertia[k] = s.stat.inertia[o];
             s.stat_nxt.id[k] = s.stat.id[o];
         }
         let np = build_pairs(
@@ -430,6 +483,7 @@ fn run_laws<L: ContactLaw>(
     bodies: &Bodies,
     frame: &Frame,
     list: (&[[u32; 2]], &[crate::geom::Shift]),
+    hist_old: Option<&[Real]>,
     wpairs: &[[u32; 2]],
     walls: &[crate::wall::Wall],
     vals: &mut super::PairValues,
@@ -438,17 +492,31 @@ fn run_laws<L: ContactLaw>(
     torque: &mut [Real],
 ) -> Result<(ForceStats, ForceStats)> {
     let np = list.0.len();
-    let fs = pair_forces(
-        law,
-        bodies,
-        frame,
-        list.0,
-        list.1,
-        &mut vals.hist[..np * hl],
-        &mut vals.force[..np],
-        force,
-        torque,
-    )?;
+    let fs = match hist_old {
+        Some(old) => pair_forces_from(
+            law,
+            bodies,
+            frame,
+            list.0,
+            list.1,
+            old,
+            &mut vals.hist[..np * hl],
+            &mut vals.force[..np],
+            force,
+            torque,
+        )?,
+        None => pair_forces(
+            law,
+            bodies,
+            frame,
+            list.0,
+            list.1,
+            &mut vals.hist[..np * hl],
+            &mut vals.force[..np],
+            force,
+            torque,
+        )?,
+    };
     let nwp = wpairs.len();
     let ws = wall_forces(
         law,
