@@ -99,12 +99,13 @@ pub fn pair_forces<L: ContactLaw>(
     force: &mut [Vec2],
     torque: &mut [Real],
 ) -> Result<ForceStats> {
-    pair_loop::<L, false>(
+    pair_loop::<L, false, false>(
         law,
         b,
         fr,
         pairs,
         shifts,
+        &[],
         &[],
         hist,
         pair_force,
@@ -113,42 +114,67 @@ pub fn pair_forces<L: ContactLaw>(
     )
 }
 
-/// [`pair_forces`] reading the histories of the previous step from
-/// `hist_old` and writing the new ones to `hist` (no copy between the
-/// buffers of a transactional step).
+/// The pair loop of a scene step: pair constants
+/// ([`ContactLaw::pair_constant`]) come from `consts`, computed at the
+/// list rebuild, and the histories of the previous step from `hist_old`
+/// when given (no copy between the buffers of a transactional step),
+/// otherwise from `hist` itself.
 #[allow(clippy::too_many_arguments)]
-pub fn pair_forces_from<L: ContactLaw>(
+pub(crate) fn pair_forces_listed<L: ContactLaw>(
     law: &L,
     b: &Bodies,
     fr: &Frame,
     pairs: &[[u32; 2]],
     shifts: &[Shift],
-    hist_old: &[Real],
+    consts: &[Real],
+    hist_old: Option<&[Real]>,
     hist: &mut [Real],
     pair_force: &mut [[Real; 2]],
     force: &mut [Vec2],
     torque: &mut [Real],
 ) -> Result<ForceStats> {
-    if hist_old.len() < pairs.len() * L::HISTORY {
+    if consts.len() < pairs.len() {
         return Err(Status::LengthMismatch);
     }
-    pair_loop::<L, true>(
-        law, b, fr, pairs, shifts, hist_old, hist, pair_force, force, torque,
-    )
+    match hist_old {
+        Some(old) => {
+            if old.len() < pairs.len() * L::HISTORY {
+                return Err(Status::LengthMismatch);
+            }
+            pair_loop::<L, true, true>(
+                law, b, fr, pairs, shifts, consts, old, hist, pair_force, force, torque,
+            )
+        }
+        None => pair_loop::<L, false, true>(
+            law,
+            b,
+            fr,
+            pairs,
+            shifts,
+            consts,
+            &[],
+            hist,
+            pair_force,
+            force,
+            torque,
+        ),
+    }
 }
 
 /// The pair loop. With `SPLIT` the old histories come from `hist_old`,
-/// otherwise from `hist` itself. Every array is cut to the length the loop
+/// otherwise from `hist` itself; with `CACHED` the pair constants come
+/// from `consts`, otherwise the law computes them. Every array is cut to the length the loop
 /// indexes, and every pair index is checked against the body count once, so
 /// the compiler drops the per-access bounds checks.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn pair_loop<L: ContactLaw, const SPLIT: bool>(
+fn pair_loop<L: ContactLaw, const SPLIT: bool, const CACHED: bool>(
     law: &L,
     b: &Bodies,
     fr: &Frame,
     pairs: &[[u32; 2]],
     shifts: &[Shift],
+    consts: &[Real],
     hist_old: &[Real],
     hist: &mut [Real],
     pair_force: &mut [[Real; 2]],
@@ -183,6 +209,7 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool>(
     let v_eval = if weighted { &b.v_eval[..n] } else { &[] };
     let (force, torque) = (&mut force[..n], &mut torque[..n]);
     let (shifts, pair_force) = (&shifts[..np], &mut pair_force[..np]);
+    let consts = if CACHED { &consts[..np] } else { &[] };
     let (h00, h01, h10, h11) = (fr.h[(0, 0)], fr.h[(0, 1)], fr.h[(1, 0)], fr.h[(1, 1)]);
     let (l00, l01, l10, l11) = (fr.l[(0, 0)], fr.l[(0, 1)], fr.l[(1, 0)], fr.l[(1, 1)]);
     let mut st = ForceStats::default();
@@ -239,11 +266,18 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool>(
             dvey += (ej.y - ei.y) * fr.eval_weight;
         }
         let inv_m = inv_mass[i] + inv_mass[j];
+        // Dropped by the compiler when the law does not read it.
+        let effective_mass = if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 };
         let k = ContactKinematics {
             overlap: delta,
             normal_velocity: dvex * nx + dvey * ny,
             tangential_velocity: (dvx * -ny + dvy * nx) - rho_i * omega[i] - rho_j * omega[j],
-            effective_mass: if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 },
+            effective_mass,
+            pair_constant: if CACHED {
+                consts[p]
+            } else {
+                law.pair_constant(effective_mass)
+            },
             dt: fr.dt,
         };
         let mut hbuf = [0.0; MAX_HISTORY];
@@ -318,15 +352,17 @@ pub fn wall_forces<L: ContactLaw>(
         if fr.eval_weight != 0.0 {
             dve += b.v_eval[i] * fr.eval_weight;
         }
+        let effective_mass = if b.inv_mass[i] > 0.0 {
+            1.0 / b.inv_mass[i]
+        } else {
+            0.0
+        };
         let k = ContactKinematics {
             overlap: delta,
             normal_velocity: dve.dot(&nrm),
             tangential_velocity: dv.dot(&tan) - rho * b.omega[i],
-            effective_mass: if b.inv_mass[i] > 0.0 {
-                1.0 / b.inv_mass[i]
-            } else {
-                0.0
-            },
+            effective_mass,
+            pair_constant: law.pair_constant(effective_mass),
             dt: fr.dt,
         };
         let c = law.force(&k, hp);

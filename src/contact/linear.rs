@@ -7,15 +7,27 @@ use super::{ContactForce, ContactKinematics, ContactLaw};
 use crate::geom::{sqrt, Real};
 
 /// Normal force of a linear spring-dashpot without tension:
-/// `fn = max(0, kn overlap - cn v_n)`, `cn = 2 zeta sqrt(m_eff kn)`.
+/// `fn = max(0, kn overlap - cn v_n)`, with `cn` the pair constant
+/// ([`dashpot_coefficient`]).
 #[inline(always)]
 fn normal_force(kn: Real, zeta: Real, k: &ContactKinematics) -> Real {
     let mut f = kn * k.overlap;
     if zeta > 0.0 {
-        f -= 2.0 * zeta * sqrt(k.effective_mass * kn) * k.normal_velocity;
+        f -= k.pair_constant * k.normal_velocity;
     }
     if f > 0.0 {
         f
+    } else {
+        0.0
+    }
+}
+
+/// The normal dashpot coefficient `cn = 2 zeta sqrt(m_eff kn)` (force time
+/// / length; 0 without damping), the pair constant of both linear laws.
+#[inline(always)]
+pub fn dashpot_coefficient(kn: Real, zeta: Real, effective_mass: Real) -> Real {
+    if zeta > 0.0 {
+        2.0 * zeta * sqrt(effective_mass * kn)
     } else {
         0.0
     }
@@ -40,6 +52,11 @@ impl ContactLaw for Frictionless {
             normal: normal_force(self.kn, self.damping_ratio, k),
             tangential: 0.0,
         }
+    }
+
+    #[inline(always)]
+    fn pair_constant(&self, effective_mass: Real) -> Real {
+        dashpot_coefficient(self.kn, self.damping_ratio, effective_mass)
     }
 
     fn stiffness(&self) -> (Real, Real) {
@@ -105,6 +122,11 @@ impl ContactLaw for LinearCoulomb {
             normal: fnorm,
             tangential: ft,
         }
+    }
+
+    #[inline(always)]
+    fn pair_constant(&self, effective_mass: Real) -> Real {
+        dashpot_coefficient(self.kn, self.damping_ratio, effective_mass)
     }
 
     fn stiffness(&self) -> (Real, Real) {

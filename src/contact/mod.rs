@@ -18,7 +18,7 @@ mod dashpot;
 mod linear;
 
 pub use dashpot::{damping_ratio_from_restitution, restitution_from_damping_ratio};
-pub use linear::{Frictionless, LinearCoulomb};
+pub use linear::{dashpot_coefficient, Frictionless, LinearCoulomb};
 
 use crate::geom::Real;
 
@@ -35,6 +35,8 @@ pub struct ContactKinematics {
     pub tangential_velocity: Real,
     /// Effective mass `m_i m_j / (m_i + m_j)` (the disk's mass on a wall).
     pub effective_mass: Real,
+    /// The law's [`ContactLaw::pair_constant`] of this effective mass.
+    pub pair_constant: Real,
     /// Time step of the increment (time); the tangential displacement
     /// increment is `tangential_velocity * dt`.
     pub dt: Real,
@@ -58,6 +60,17 @@ pub trait ContactLaw: Copy {
     /// previous step (zeros for a new contact) and is updated in place; its
     /// length is [`ContactLaw::HISTORY`].
     fn force(&self, k: &ContactKinematics, hist: &mut [Real]) -> ContactForce;
+
+    /// A value the law derives from a pair's effective mass alone (a
+    /// dashpot coefficient, say). A scene computes it once per listed pair
+    /// at each pair-list rebuild, so the step does not repeat the divisions
+    /// and roots it takes, and hands it back in
+    /// [`ContactKinematics::pair_constant`]. The default is the effective
+    /// mass itself.
+    #[inline(always)]
+    fn pair_constant(&self, effective_mass: Real) -> Real {
+        effective_mass
+    }
 
     /// Rewrites a history when the contact's orientation is swapped
     /// (`i` and `j` exchanged, `n -> -n`, `t -> -t`). The default leaves it

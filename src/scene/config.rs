@@ -72,6 +72,15 @@ impl ContactModel {
         }
     }
 
+    /// The law's pair constant ([`ContactLaw::pair_constant`]).
+    #[inline]
+    pub fn pair_constant(&self, effective_mass: Real) -> Real {
+        match self {
+            ContactModel::Frictionless(l) => l.pair_constant(effective_mass),
+            ContactModel::LinearCoulomb(l) => l.pair_constant(effective_mass),
+        }
+    }
+
     /// Rewrites a history for a contact whose orientation is swapped.
     pub fn flip_history(&self, hist: &mut [Real]) {
         match self {

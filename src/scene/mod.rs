@@ -59,6 +59,8 @@ struct Static<'a> {
 struct PairList<'a> {
     pairs: &'a mut [[u32; 2]],
     shifts: &'a mut [Shift],
+    /// The contact law's constant of each pair, set at the rebuild.
+    consts: &'a mut [Real],
     len: usize,
 }
 
@@ -147,11 +149,13 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
         list: PairList {
             pairs: a.take(c.pairs)?,
             shifts: a.take(c.pairs)?,
+            consts: a.take(c.pairs)?,
             len: 0,
         },
         list_nxt: PairList {
             pairs: a.take(c.pairs)?,
             shifts: a.take(c.pairs)?,
+            consts: a.take(c.pairs)?,
             len: 0,
         },
         vals: pair_values(a, c, hl)?,

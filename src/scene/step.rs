@@ -4,7 +4,7 @@
 use super::{Dynamic, Scene};
 use crate::cell::BinGrid;
 use crate::contact::ContactLaw;
-use crate::forces::{pair_forces, pair_forces_from, wall_forces, Bodies, ForceStats, Frame};
+use crate::forces::{pair_forces_listed, wall_forces, Bodies, ForceStats, Frame};
 use crate::geom::{inverse, norm, singular_values, Mat2, Real, Vec2};
 use crate::integrate::Damping;
 use crate::neighbor::{build_pairs, build_wall_pairs, find_pair, list_still_valid, sort_by_bin};
@@ -210,10 +210,12 @@ impl<'a> Scene<'a> {
             max_overlap_fraction: p.max_overlap_fraction,
             eval_weight,
         };
-        let (pairs, shifts, np) = if rebuild {
-            (&s.list_nxt.pairs, &s.list_nxt.shifts, s.list_nxt.len)
+        let (pairs, shifts, consts, np) = if rebuild {
+            let l = &s.list_nxt;
+            (&l.pairs, &l.shifts, &l.consts, l.len)
         } else {
-            (&s.list.pairs, &s.list.shifts, s.list.len)
+            let l = &s.list;
+            (&l.pairs, &l.shifts, &l.consts, l.len)
         };
         let wpairs = if rebuild {
             &s.wpairs_nxt.pairs[..s.wpairs_nxt.len]
@@ -250,7 +252,7 @@ impl<'a> Scene<'a> {
                     $law,
                     &bodies,
                     &frame,
-                    (&pairs[..np], &shifts[..np]),
+                    (&pairs[..np], &shifts[..np], &consts[..np]),
                     hist_old,
                     wpairs,
                     &s.walls_nxt[..nw],
@@ -439,6 +441,19 @@ impl<'a> Scene<'a> {
         )?;
         s.list_nxt.len = np;
         s.wpairs_nxt.len = nwp;
+        // Pair constants of the contact law, as the force loop would derive
+        // them from the effective mass.
+        {
+            let im = &s.stat_nxt.inv_mass[..n];
+            for (c, pair) in s.list_nxt.consts[..np]
+                .iter_mut()
+                .zip(&s.list_nxt.pairs[..np])
+            {
+                let inv_m = im[pair[0] as usize] + im[pair[1] as usize];
+                let m_eff = if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 };
+                *c = model.pair_constant(m_eff);
+            }
+        }
         if hl > 0 {
             let new_pairs = &s.list_nxt.pairs[..np];
             s.vals_nxt.hist[..np * hl].fill(0.0);
@@ -482,7 +497,7 @@ fn run_laws<L: ContactLaw>(
     law: &L,
     bodies: &Bodies,
     frame: &Frame,
-    list: (&[[u32; 2]], &[crate::geom::Shift]),
+    list: (&[[u32; 2]], &[crate::geom::Shift], &[Real]),
     hist_old: Option<&[Real]>,
     wpairs: &[[u32; 2]],
     walls: &[crate::wall::Wall],
@@ -492,31 +507,19 @@ fn run_laws<L: ContactLaw>(
     torque: &mut [Real],
 ) -> Result<(ForceStats, ForceStats)> {
     let np = list.0.len();
-    let fs = match hist_old {
-        Some(old) => pair_forces_from(
-            law,
-            bodies,
-            frame,
-            list.0,
-            list.1,
-            old,
-            &mut vals.hist[..np * hl],
-            &mut vals.force[..np],
-            force,
-            torque,
-        )?,
-        None => pair_forces(
-            law,
-            bodies,
-            frame,
-            list.0,
-            list.1,
-            &mut vals.hist[..np * hl],
-            &mut vals.force[..np],
-            force,
-            torque,
-        )?,
-    };
+    let fs = pair_forces_listed(
+        law,
+        bodies,
+        frame,
+        list.0,
+        list.1,
+        list.2,
+        hist_old,
+        &mut vals.hist[..np * hl],
+        &mut vals.force[..np],
+        force,
+        torque,
+    )?;
     let nwp = wpairs.len();
     let ws = wall_forces(
         law,
