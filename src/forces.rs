@@ -99,26 +99,28 @@ pub fn pair_forces<L: ContactLaw>(
     force: &mut [Vec2],
     torque: &mut [Real],
 ) -> Result<ForceStats> {
-    pair_loop::<L, false, false>(
-        law,
-        b,
-        fr,
+    let io = PairIo {
         pairs,
         shifts,
-        &[],
-        &[],
+        consts: &[],
+        hist_old: &[],
         hist,
         pair_force,
         force,
         torque,
-    )
+        mag2: &mut [],
+    };
+    pair_loop::<L, false, false>(law, b, fr, io)
 }
 
 /// The pair loop of a scene step: pair constants
 /// ([`ContactLaw::pair_constant`]) come from `consts`, computed at the
 /// list rebuild, and the histories of the previous step from `hist_old`
 /// when given (no copy between the buffers of a transactional step),
-/// otherwise from `hist` itself.
+/// otherwise from `hist` itself. `mag2` is scratch of at least one value per
+/// pair: the loop stores the squared force of each touching contact there
+/// and takes their roots in a separate pass
+/// ([`crate::geom::sum_of_roots`]), off the loop's critical path.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces_listed<L: ContactLaw>(
     law: &L,
@@ -132,70 +134,83 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     pair_force: &mut [[Real; 2]],
     force: &mut [Vec2],
     torque: &mut [Real],
+    mag2: &mut [Real],
 ) -> Result<ForceStats> {
-    if consts.len() < pairs.len() {
+    if consts.len() < pairs.len() || mag2.len() < pairs.len() {
         return Err(Status::LengthMismatch);
     }
-    match hist_old {
+    let io = PairIo {
+        pairs,
+        shifts,
+        consts,
+        hist_old: hist_old.unwrap_or(&[]),
+        hist,
+        pair_force,
+        force,
+        torque,
+        mag2,
+    };
+    let mut st = match hist_old {
         Some(old) => {
             if old.len() < pairs.len() * L::HISTORY {
                 return Err(Status::LengthMismatch);
             }
-            pair_loop::<L, true, true>(
-                law, b, fr, pairs, shifts, consts, old, hist, pair_force, force, torque,
-            )
+            pair_loop::<L, true, true>(law, b, fr, io)?
         }
-        None => pair_loop::<L, false, true>(
-            law,
-            b,
-            fr,
-            pairs,
-            shifts,
-            consts,
-            &[],
-            hist,
-            pair_force,
-            force,
-            torque,
-        ),
-    }
+        None => pair_loop::<L, false, true>(law, b, fr, io)?,
+    };
+    st.force_sum = crate::geom::sum_of_roots(&mag2[..st.contacts]);
+    Ok(st)
+}
+
+/// The arrays of one pair loop.
+struct PairIo<'a, 'b> {
+    pairs: &'a [[u32; 2]],
+    shifts: &'a [Shift],
+    consts: &'a [Real],
+    hist_old: &'a [Real],
+    hist: &'b mut [Real],
+    pair_force: &'b mut [[Real; 2]],
+    force: &'b mut [Vec2],
+    torque: &'b mut [Real],
+    mag2: &'b mut [Real],
 }
 
 /// The pair loop. With `SPLIT` the old histories come from `hist_old`,
-/// otherwise from `hist` itself; with `CACHED` the pair constants come
-/// from `consts`, otherwise the law computes them. Every array is cut to the length the loop
-/// indexes, and every pair index is checked against the body count once, so
-/// the compiler drops the per-access bounds checks.
-#[allow(clippy::too_many_arguments)]
+/// otherwise from `hist` itself. With `SCENE` the pair constants come from
+/// `consts` and the squared contact forces go to `mag2` (the caller sums
+/// their roots); otherwise the law computes the constants and the loop sums
+/// the force magnitudes itself.
+///
+/// Every array is cut to the length the loop indexes and every pair index
+/// is checked against the body count, so the compiler drops the per-access
+/// bounds checks. The force and torque on `i` are held in registers while
+/// consecutive pairs share `i` (a sorted half list lists all pairs of `i`
+/// together, and no pair of that run adds to `i` as its `j`, except a
+/// self-image pair, handled apart), which performs exactly the same
+/// operations in the same order as updating the arrays pair by pair.
 #[inline(always)]
-fn pair_loop<L: ContactLaw, const SPLIT: bool, const CACHED: bool>(
+fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
     law: &L,
     b: &Bodies,
     fr: &Frame,
-    pairs: &[[u32; 2]],
-    shifts: &[Shift],
-    consts: &[Real],
-    hist_old: &[Real],
-    hist: &mut [Real],
-    pair_force: &mut [[Real; 2]],
-    force: &mut [Vec2],
-    torque: &mut [Real],
+    io: PairIo,
 ) -> Result<ForceStats> {
     const { assert!(L::HISTORY <= MAX_HISTORY) };
     let hl = L::HISTORY;
     let n = b.x.len();
-    let np = pairs.len();
+    let np = io.pairs.len();
     let weighted = fr.eval_weight != 0.0;
-    if shifts.len() < np
-        || hist.len() < np * hl
-        || pair_force.len() < np
+    if io.shifts.len() < np
+        || io.hist.len() < np * hl
+        || io.pair_force.len() < np
         || b.v.len() < n
         || (weighted && b.v_eval.len() < n)
         || b.omega.len() < n
         || b.radius.len() < n
         || b.inv_mass.len() < n
-        || force.len() < n
-        || torque.len() < n
+        || io.force.len() < n
+        || io.torque.len() < n
     {
         return Err(Status::LengthMismatch);
     }
@@ -207,17 +222,31 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const CACHED: bool>(
         &b.inv_mass[..n],
     );
     let v_eval = if weighted { &b.v_eval[..n] } else { &[] };
-    let (force, torque) = (&mut force[..n], &mut torque[..n]);
-    let (shifts, pair_force) = (&shifts[..np], &mut pair_force[..np]);
-    let consts = if CACHED { &consts[..np] } else { &[] };
+    let (force, torque) = (&mut io.force[..n], &mut io.torque[..n]);
+    let pairs = io.pairs;
+    let (shifts, pair_force) = (&io.shifts[..np], &mut io.pair_force[..np]);
+    let (hist, hist_old) = (io.hist, io.hist_old);
+    let consts = if SCENE { &io.consts[..np] } else { &[] };
+    let mag2 = if SCENE { &mut io.mag2[..np] } else { &mut [] };
     let (h00, h01, h10, h11) = (fr.h[(0, 0)], fr.h[(0, 1)], fr.h[(1, 0)], fr.h[(1, 1)]);
     let (l00, l01, l10, l11) = (fr.l[(0, 0)], fr.l[(0, 1)], fr.l[(1, 0)], fr.l[(1, 1)]);
     let mut st = ForceStats::default();
+    // The run of pairs sharing `ci`: its force and torque in registers.
+    let mut ci = usize::MAX;
+    let (mut fxi, mut fyi, mut ti) = (0.0, 0.0, 0.0);
     for p in 0..np {
         let [i, j] = pairs[p];
         let (i, j) = (i as usize, j as usize);
         if i >= n || j >= n {
             return Err(Status::IndexOutOfRange);
+        }
+        if i != ci {
+            if ci != usize::MAX {
+                force[ci] = Vec2::new(fxi, fyi);
+                torque[ci] = ti;
+            }
+            ci = i;
+            (fxi, fyi, ti) = (force[i].x, force[i].y, torque[i]);
         }
         let ri = radius[i];
         let rj = radius[j];
@@ -273,7 +302,7 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const CACHED: bool>(
             normal_velocity: dvex * nx + dvey * ny,
             tangential_velocity: (dvx * -ny + dvy * nx) - rho_i * omega[i] - rho_j * omega[j],
             effective_mass,
-            pair_constant: if CACHED {
+            pair_constant: if SCENE {
                 consts[p]
             } else {
                 law.pair_constant(effective_mass)
@@ -293,14 +322,30 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const CACHED: bool>(
         // f_j = fn n + ft t.
         let fx = nx * c.normal + -ny * c.tangential;
         let fy = ny * c.normal + nx * c.tangential;
-        force[i].x -= fx;
-        force[i].y -= fy;
-        force[j].x += fx;
-        force[j].y += fy;
-        torque[i] -= rho_i * c.tangential;
-        torque[j] -= rho_j * c.tangential;
+        fxi -= fx;
+        fyi -= fy;
+        ti -= rho_i * c.tangential;
+        if j == ci {
+            // A disk touching its own periodic image.
+            fxi += fx;
+            fyi += fy;
+            ti -= rho_j * c.tangential;
+        } else {
+            force[j].x += fx;
+            force[j].y += fy;
+            torque[j] -= rho_j * c.tangential;
+        }
+        let m2 = c.normal * c.normal + c.tangential * c.tangential;
+        if SCENE {
+            mag2[st.contacts] = m2;
+        } else {
+            st.force_sum += sqrt(m2);
+        }
         st.contacts += 1;
-        st.force_sum += sqrt(c.normal * c.normal + c.tangential * c.tangential);
+    }
+    if ci != usize::MAX {
+        force[ci] = Vec2::new(fxi, fyi);
+        torque[ci] = ti;
     }
     Ok(st)
 }

@@ -20,6 +20,39 @@ pub fn sqrt(x: Real) -> Real {
     libm::sqrt(x)
 }
 
+/// `sqrt(v[0]) + sqrt(v[1]) + ...`, added in order from 0, so the result
+/// has the bits of a loop of [`sqrt`] and `+=`. On x86-64 the roots are
+/// taken two at a time (`sqrtpd`, correctly rounded like `sqrtsd`), which
+/// halves their cost.
+pub fn sum_of_roots(v: &[Real]) -> Real {
+    let mut s = 0.0;
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_pd, _mm_sqrt_pd, _mm_unpackhi_pd};
+        let mut pairs = v.chunks_exact(2);
+        for c in &mut pairs {
+            // SAFETY: SSE2 is part of the x86-64 baseline, so these
+            // intrinsics are available on every x86-64 target; they touch
+            // no memory.
+            #[allow(unused_unsafe)]
+            let (a, b) = unsafe {
+                let r = _mm_sqrt_pd(_mm_set_pd(c[1], c[0]));
+                (_mm_cvtsd_f64(r), _mm_cvtsd_f64(_mm_unpackhi_pd(r, r)))
+            };
+            s += a;
+            s += b;
+        }
+        for x in pairs.remainder() {
+            s += sqrt(*x);
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for x in v {
+        s += sqrt(*x);
+    }
+    s
+}
+
 /// Sine (libm).
 #[inline(always)]
 pub fn sin(x: Real) -> Real {
@@ -147,6 +180,18 @@ pub fn singular_values(m: &Mat2) -> (Real, Real) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sum_of_roots_matches_a_plain_loop() {
+        let v: [Real; 7] = [2.0, 3.0, 0.0, 1e-300, 7.5, 1e300, 0.125];
+        for len in 0..=v.len() {
+            let mut s = 0.0;
+            for x in &v[..len] {
+                s += sqrt(*x);
+            }
+            assert_eq!(sum_of_roots(&v[..len]).to_bits(), s.to_bits());
+        }
+    }
 
     #[test]
     fn inverse_roundtrip() {

@@ -87,6 +87,10 @@ struct Scratch<'a> {
     bin: &'a mut [u32],
     counts: &'a mut [u32],
     perm: &'a mut [u32],
+    /// Squared contact forces (one per pair), then squared unbalanced
+    /// forces (one per particle), whose roots the step sums apart from the
+    /// loops that produce them.
+    mag2: &'a mut [Real],
 }
 
 struct Storage<'a> {
@@ -177,6 +181,7 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
             bin: a.take(n)?,
             counts: a.take(c.bins.max(9) + 1)?,
             perm: a.take(n)?,
+            mag2: a.take(c.pairs.max(n))?,
         },
     })
 }

@@ -260,6 +260,7 @@ impl<'a> Scene<'a> {
                     hl,
                     f_tmp.0,
                     f_tmp.1,
+                    &mut s.scratch.mag2[..],
                 )?
             };
         }
@@ -505,6 +506,7 @@ fn run_laws<L: ContactLaw>(
     hl: usize,
     force: &mut [Vec2],
     torque: &mut [Real],
+    mag2: &mut [Real],
 ) -> Result<(ForceStats, ForceStats)> {
     let np = list.0.len();
     let fs = pair_forces_listed(
@@ -519,6 +521,7 @@ fn run_laws<L: ContactLaw>(
         &mut vals.force[..np],
         force,
         torque,
+        mag2,
     )?;
     let nwp = wpairs.len();
     let ws = wall_forces(
