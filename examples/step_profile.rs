@@ -1,7 +1,8 @@
 //! Steps one of the bench scenes many times, for profilers and quick
 //! timings: `cargo run --release --example step_profile -- dense|gas
 //! frictional|frictionless [n] [steps]` (defaults: dense frictional 4000
-//! 2000). Prints the median wall time per step over blocks of 100 steps,
+//! 2000). Prints the median (and the fastest) time per step over blocks
+//! of 100 steps (time on a CPU, not waiting for one, where Linux says it),
 //! the particle-steps per second and the number of pair-list rebuilds.
 //!
 //! Under callgrind, count only the timed steps:
@@ -14,6 +15,16 @@ mod common;
 use dem2d::geom::Real;
 use dem2d::scene::Scene;
 use std::time::Instant;
+
+/// Nanoseconds this thread has run on a CPU (Linux), so that time spent
+/// waiting for a core on a shared machine is not counted; wall time
+/// elsewhere.
+fn cpu_ns(wall: Instant) -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| wall.elapsed().as_nanos() as u64)
+}
 
 /// The timed part: `steps` steps; returns the rebuild count.
 #[inline(never)]
@@ -41,20 +52,23 @@ fn main() {
     let mut times = Vec::new();
     let mut rebuilds = 0;
     let mut done = 0;
+    let start = Instant::now();
     while done < steps {
         let k = block.min(steps - done);
-        let t = Instant::now();
+        let t = cpu_ns(start);
         rebuilds += run(&mut sc, dt, k);
-        times.push(t.elapsed().as_secs_f64() / k as f64);
+        times.push((cpu_ns(start) - t) as f64 * 1e-9 / k as f64);
         done += k;
     }
     times.sort_by(|a, b| a.total_cmp(b));
     let med = times[times.len() / 2];
+    let min = times[0];
     let st = sc.last_stats();
     println!(
-        "{kind} {} n={n}: {:.1} us/step, {:.3e} particle-steps/s, {rebuilds} rebuilds in {steps} steps, {:.2} contacts and {:.2} pairs per particle",
+        "{kind} {} n={n}: {:.1} us/step (fastest block {:.1}), {:.3e} particle-steps/s, {rebuilds} rebuilds in {steps} steps, {:.2} contacts and {:.2} pairs per particle",
         if frictional { "frictional" } else { "frictionless" },
         med * 1e6,
+        min * 1e6,
         n as f64 / med,
         st.contacts as f64 / n as f64,
         sc.pairs().0.len() as f64 / n as f64,

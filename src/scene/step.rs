@@ -282,7 +282,7 @@ impl<'a> Scene<'a> {
         let dst = &mut s.nxt;
         let g = p.gravity;
         let damp = p.damping;
-        let mut unbalanced = 0.0;
+        let unbalanced;
         let (mut v_max, mut a_max): (Real, Real) = (0.0, 0.0);
         let mut ke_t = 0.0;
         let mut ke_r = 0.0;
@@ -298,38 +298,57 @@ impl<'a> Scene<'a> {
             let (masses, inertias) = (&stat.mass[..n], &stat.inertia[..n]);
             let (acc, acc_w) = (&s.scratch.acc[..n], &s.scratch.acc_w[..n]);
             let c_new_dt = c_new * dt;
-            for k in 0..n {
-                let im = ims[k];
-                let ii = iis[k];
-                let mass = masses[k];
-                let inertia = inertias[k];
-                let f = df[k] + g * mass;
-                unbalanced += crate::geom::sqrt(f.x * f.x + f.y * f.y + 0.0);
-                let mut vd = dv[k];
-                let mut wd = dw[k];
-                let (mut ve, mut we) = (vd, wd);
-                if keep_acc {
-                    let (a, aw) = (acc[k], acc_w[k]);
-                    ve += a * co.eval;
-                    we += aw * co.eval;
-                    vd += a * co.kick;
-                    wd += aw * co.kick;
-                }
-                let fd = Vec2::new(damp.apply(f.x, ve.x, mass), damp.apply(f.y, ve.y, mass));
-                let td = damp.apply(dtq[k], we, inertia);
-                df[k] = fd;
-                dtq[k] = td;
-                let v = vd + fd * (c_new_dt * im);
-                let w = wd + td * (c_new_dt * ii);
-                dv[k] = v;
-                dw[k] = w;
-                let v2 = v.x * v.x + v.y * v.y;
-                ke_t += 0.5 * mass * v2;
-                ke_r += 0.5 * inertia * w * w;
-                v_max = v_max.max(v2);
-                a_max = a_max.max((fd.x * fd.x + fd.y * fd.y) * im * im);
-                check += v.x + v.y + w + fd.x + fd.y + td;
+            let mag2 = &mut s.scratch.mag2[..n];
+            macro_rules! kick {
+                ($damped:expr) => {
+                    for k in 0..n {
+                        let im = ims[k];
+                        let ii = iis[k];
+                        let mass = masses[k];
+                        let inertia = inertias[k];
+                        let f = df[k] + g * mass;
+                        // Its root is summed after the loop.
+                        mag2[k] = f.x * f.x + f.y * f.y + 0.0;
+                        let mut vd = dv[k];
+                        let mut wd = dw[k];
+                        let (mut ve, mut we) = (vd, wd);
+                        if keep_acc {
+                            let (a, aw) = (acc[k], acc_w[k]);
+                            ve += a * co.eval;
+                            we += aw * co.eval;
+                            vd += a * co.kick;
+                            wd += aw * co.kick;
+                        }
+                        // Without damping `apply` returns its force unchanged.
+                        let (fd, td) = if $damped {
+                            (
+                                Vec2::new(damp.apply(f.x, ve.x, mass), damp.apply(f.y, ve.y, mass)),
+                                damp.apply(dtq[k], we, inertia),
+                            )
+                        } else {
+                            (f, dtq[k])
+                        };
+                        df[k] = fd;
+                        dtq[k] = td;
+                        let v = vd + fd * (c_new_dt * im);
+                        let w = wd + td * (c_new_dt * ii);
+                        dv[k] = v;
+                        dw[k] = w;
+                        let v2 = v.x * v.x + v.y * v.y;
+                        ke_t += 0.5 * mass * v2;
+                        ke_r += 0.5 * inertia * w * w;
+                        v_max = v_max.max(v2);
+                        a_max = a_max.max((fd.x * fd.x + fd.y * fd.y) * im * im);
+                        check += v.x + v.y + w + fd.x + fd.y + td;
+                    }
+                };
             }
+            if damp == Damping::NONE {
+                kick!(false);
+            } else {
+                kick!(true);
+            }
+            unbalanced = crate::geom::sum_of_roots(mag2);
         }
         if !check.is_finite() {
             return Err(Status::NonFiniteState);
