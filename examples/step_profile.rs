@@ -1,7 +1,7 @@
 //! Steps one of the bench scenes many times, for profilers and quick
 //! timings: `cargo run --release --example step_profile -- dense|gas
-//! frictional|frictionless [n] [steps]` (defaults: dense frictional 4000
-//! 2000). Prints the median (and the fastest) time per step over blocks
+//! frictional|frictionless [n] [steps] [skin]` (defaults: dense frictional
+//! 4000 2000, the bench's skin 0.1). Prints the median (and the fastest) time per step over blocks
 //! of 100 steps (time on a CPU, not waiting for one, where Linux says it),
 //! the particle-steps per second and the number of pair-list rebuilds.
 //!
@@ -42,10 +42,18 @@ fn main() {
     let frictional = args.get(2).map_or(true, |s| s != "frictionless");
     let n: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(4000);
     let steps: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(2000);
+    let skin: Option<Real> = args.get(5).and_then(|s| s.parse().ok());
     let mut sc = match kind {
         "gas" => common::gas(n, frictional),
         _ => common::dense(n, frictional),
     };
+    if let Some(skin) = skin {
+        // The scene is prepared with the bench's skin; only the timed steps
+        // use another.
+        let mut p = *sc.params();
+        p.skin = skin;
+        sc.set_params(p).expect("skin");
+    }
     let dt = sc.default_time_step();
     sc.step(dt).expect("step");
     let block = 100.min(steps.max(1));

@@ -73,6 +73,19 @@ impl ForceStats {
     }
 }
 
+/// True when `delta / rmin`, rounded, cannot exceed `max` (a ratio already
+/// seen, so at most the overlap limit): then neither the largest ratio nor
+/// the limit test changes and the division is skipped. The test is
+/// conservative: `t = (max rmin)(1 - 2^-50)` with both roundings is below
+/// the exact `max rmin` whenever `t` is a normal number, so `delta < t`
+/// gives an exact quotient below `max`, which rounds to at most `max`.
+#[inline(always)]
+fn below_ratio(delta: Real, rmin: Real, max: Real) -> bool {
+    const SHRINK: Real = 1.0 - 1.0 / (1u64 << 50) as Real;
+    let t = max * rmin * SHRINK;
+    t >= Real::MIN_POSITIVE && delta < t
+}
+
 /// Largest history length ([`ContactLaw::HISTORY`]) the force loops
 /// support.
 pub const MAX_HISTORY: usize = 4;
@@ -274,12 +287,17 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
         let d = sqrt(d2);
         let delta = rs - d;
         let rmin = if ri < rj { ri } else { rj };
-        let ratio = delta / rmin;
-        if ratio > fr.max_overlap_fraction || d == 0.0 {
+        if d == 0.0 {
             return Err(Status::OverlapTooLarge);
         }
-        if ratio > st.max_overlap_ratio {
-            st.max_overlap_ratio = ratio;
+        if !below_ratio(delta, rmin, st.max_overlap_ratio) {
+            let ratio = delta / rmin;
+            if ratio > fr.max_overlap_fraction {
+                return Err(Status::OverlapTooLarge);
+            }
+            if ratio > st.max_overlap_ratio {
+                st.max_overlap_ratio = ratio;
+            }
         }
         let (nx, ny) = (bx / d, by / d);
         // t = perp(n) = (-ny, nx).

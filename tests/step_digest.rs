@@ -1,7 +1,7 @@
 //! Fixed scenes stepped many times must reproduce committed digests of
 //! their full state, bit for bit (STYLE.md item 14). Any change of the step
 //! that alters a single bit of a position, velocity, spin, angle, force,
-//! torque, pair list or contact history shows up here.
+//! torque, pair list, contact history or step statistic shows up here.
 //!
 //! The scenes cover what the step can do: friction and no friction, normal
 //! dashpots, local and viscous damping, the three integrators, a deforming
@@ -74,6 +74,18 @@ fn digest(sc: &Scene) -> u64 {
         h.real(*v);
     }
     h.real(sc.time());
+    let st = sc.last_stats();
+    h.word(st.contacts as u64);
+    h.word(st.wall_contacts as u64);
+    h.word(st.rebuilt as u64);
+    h.reals(&[
+        st.mean_contact_force,
+        st.mean_unbalanced_force,
+        st.unbalanced_ratio,
+        st.kinetic_translational,
+        st.kinetic_rotational,
+        st.max_overlap_ratio,
+    ]);
     h.0
 }
 
@@ -112,7 +124,7 @@ fn frictional_compression_and_shear() {
     check(
         "frictional_compression_and_shear",
         &sc,
-        0x8a5f_9826_f39c_89fe,
+        0x4f83_87a2_a9ae_5531,
     );
 }
 
@@ -132,7 +144,7 @@ fn frictionless_gas() {
     for _ in 0..3000 {
         sc.step(dt).unwrap();
     }
-    check("frictionless_gas", &sc, 0x1409_efe7_5069_3fe3);
+    check("frictionless_gas", &sc, 0x03e2_355c_9444_c254);
 }
 
 /// Each integrator with viscous damping on a spinning frictional gas.
@@ -144,9 +156,9 @@ fn integrators_with_viscous_damping() {
         "integrators_with_viscous_damping/forward-euler",
     ];
     let expect = [
-        0x1f34_18d5_81c3_b416u64,
-        0xa574_24fa_14ad_5b0d,
-        0x7f90_ee55_859e_75a4,
+        0x94d8_5b71_aaee_be0cu64,
+        0x7e93_d2b5_4e20_0fcf,
+        0x4d79_02d3_f248_7ade,
     ];
     for ((integ, name), e) in Integrator::ALL.iter().zip(names).zip(expect) {
         let mut sc = gas(200, 0.4, 0.5, 0.55, coulomb(1.0e4, 5.0e3, 0.3, 0.2), 21);
@@ -206,5 +218,5 @@ fn disks_between_walls() {
         sc.step(dt).unwrap();
     }
     assert!(sc.last_stats().wall_contacts > 5);
-    check("disks_between_walls", &sc, 0x4d95_8cf2_aec6_99f9);
+    check("disks_between_walls", &sc, 0xd400_cc50_c57e_e644);
 }

@@ -111,12 +111,12 @@ impl ContactLaw for LinearCoulomb {
                 du *= k.overlap / approach;
             }
         }
-        let mut ft = hist[0] - self.kt * du;
-        if ft > limit {
-            ft = limit;
-        } else if ft < -limit {
-            ft = -limit;
-        }
+        // The Coulomb cap as two selects (`limit >= 0`, so the second never
+        // undoes the first), which compile without branches: whether a
+        // contact slides is not predictable from one contact to the next.
+        let ft = hist[0] - self.kt * du;
+        let ft = if ft > limit { limit } else { ft };
+        let ft = if ft < -limit { -limit } else { ft };
         hist[0] = ft;
         ContactForce {
             normal: fnorm,
