@@ -1,8 +1,8 @@
 //! Steps one of the bench scenes many times, for profilers and quick
 //! timings: `cargo run --release --example step_profile -- dense|gas
 //! frictional|frictionless [n] [steps] [skin]` (defaults: dense frictional
-//! 4000 2000, the bench's skin 0.1). Prints the median (and the fastest) time per step over blocks
-//! of 100 steps (time on a CPU, not waiting for one, where Linux says it),
+//! 4000 2000, the bench's skin 0.1). Prints the median (and the fastest) time per step over five
+//! blocks (time on a CPU, not waiting for one, where Linux says it),
 //! the particle-steps per second and the number of pair-list rebuilds.
 //!
 //! Under callgrind, count only the timed steps:
@@ -56,7 +56,9 @@ fn main() {
     }
     let dt = sc.default_time_step();
     sc.step(dt).expect("step");
-    let block = 100.min(steps.max(1));
+    // Five blocks: long enough that the tick-granular CPU clock (a few ms)
+    // does not show.
+    let block = (steps / 5).max(1);
     let mut times = Vec::new();
     let mut rebuilds = 0;
     let mut done = 0;
