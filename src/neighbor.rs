@@ -70,49 +70,65 @@ pub fn build_pairs(
     let ny = grid.ny as i64;
     let periodic = grid.periodic();
     let cap = pairs.len().min(shifts.len());
+    let n = x.len().min(radius.len());
+    let (x, radius) = (&x[..n], &radius[..n]);
     let mut np = 0usize;
     for by in 0..ny {
         for bx in 0..nx {
             let b = (by * nx + bx) as usize;
-            for k in starts[b] as usize..starts[b + 1] as usize {
+            let (k0, k1) = (starts[b] as usize, starts[b + 1] as usize);
+            if k0 == k1 {
+                continue;
+            }
+            // The stencil of this bin, once for all its particles: the
+            // neighbour bins' ranges, image shifts and shift vectors.
+            let mut stencil = [(0usize, 0usize, [0i32; 2], Vec2::zeros()); 9];
+            let mut ns = 0;
+            for oy in -1i64..=1 {
+                for ox in -1i64..=1 {
+                    let (mut cx, mut cy) = (bx + ox, by + oy);
+                    let mut sh = [0i32; 2];
+                    if periodic {
+                        if cx < 0 {
+                            cx += nx;
+                            sh[0] = -1;
+                        } else if cx >= nx {
+                            cx -= nx;
+                            sh[0] = 1;
+                        }
+                        if cy < 0 {
+                            cy += ny;
+                            sh[1] = -1;
+                        } else if cy >= ny {
+                            cy -= ny;
+                            sh[1] = 1;
+                        }
+                    } else if cx < 0 || cx >= nx || cy < 0 || cy >= ny {
+                        continue;
+                    }
+                    let c = (cy * nx + cx) as usize;
+                    let (l0, l1) = (starts[c] as usize, (starts[c + 1] as usize).min(n));
+                    // Only partners with a larger index are kept.
+                    if l1 > k0 + 1 {
+                        stencil[ns] = (l0, l1, sh, shift_vec(h, sh));
+                        ns += 1;
+                    }
+                }
+            }
+            for k in k0..k1.min(n) {
                 let (xk, rk) = (x[k], radius[k]);
                 let first = np;
-                for oy in -1i64..=1 {
-                    for ox in -1i64..=1 {
-                        let (mut cx, mut cy) = (bx + ox, by + oy);
-                        let mut n = [0i32; 2];
-                        if periodic {
-                            if cx < 0 {
-                                cx += nx;
-                                n[0] = -1;
-                            } else if cx >= nx {
-                                cx -= nx;
-                                n[0] = 1;
+                for &(l0, l1, sh, sv) in &stencil[..ns] {
+                    for l in l0.max(k + 1)..l1 {
+                        let d = x[l] + sv - xk;
+                        let reach = rk + radius[l] + skin;
+                        if d.norm_squared() < reach * reach {
+                            if np == cap {
+                                return Err(Status::CapacityExceeded);
                             }
-                            if cy < 0 {
-                                cy += ny;
-                                n[1] = -1;
-                            } else if cy >= ny {
-                                cy -= ny;
-                                n[1] = 1;
-                            }
-                        } else if cx < 0 || cx >= nx || cy < 0 || cy >= ny {
-                            continue;
-                        }
-                        let c = (cy * nx + cx) as usize;
-                        let sv = shift_vec(h, n);
-                        let lo = (starts[c] as usize).max(k + 1);
-                        for l in lo..starts[c + 1] as usize {
-                            let d = x[l] + sv - xk;
-                            let reach = rk + radius[l] + skin;
-                            if d.norm_squared() < reach * reach {
-                                if np == cap {
-                                    return Err(Status::CapacityExceeded);
-                                }
-                                pairs[np] = [k as u32, l as u32];
-                                shifts[np] = n;
-                                np += 1;
-                            }
+                            pairs[np] = [k as u32, l as u32];
+                            shifts[np] = sh;
+                            np += 1;
                         }
                     }
                 }

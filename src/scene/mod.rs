@@ -87,6 +87,9 @@ struct Scratch<'a> {
     bin: &'a mut [u32],
     counts: &'a mut [u32],
     perm: &'a mut [u32],
+    /// Start of each particle's pairs in a new list (`n + 1` entries), for
+    /// the history transfer at rebuilds.
+    rows: &'a mut [u32],
     /// Squared contact forces (one per pair), then squared unbalanced
     /// forces (one per particle), whose roots the step sums apart from the
     /// loops that produce them.
@@ -181,6 +184,7 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
             bin: a.take(n)?,
             counts: a.take(c.bins.max(9) + 1)?,
             perm: a.take(n)?,
+            rows: a.take(n + 1)?,
             mag2: a.take(c.pairs.max(n))?,
         },
     })

@@ -7,7 +7,7 @@ use crate::contact::ContactLaw;
 use crate::forces::{pair_forces_listed, wall_forces, Bodies, ForceStats, Frame};
 use crate::geom::{inverse, norm, singular_values, Mat2, Real, Vec2};
 use crate::integrate::Damping;
-use crate::neighbor::{build_pairs, build_wall_pairs, find_pair, list_still_valid, sort_by_bin};
+use crate::neighbor::{build_pairs, build_wall_pairs, list_still_valid, sort_by_bin};
 use crate::scene::ContactModel;
 use crate::status::{Result, Status};
 
@@ -476,6 +476,19 @@ impl<'a> Scene<'a> {
         }
         if hl > 0 {
             let new_pairs = &s.list_nxt.pairs[..np];
+            // The new list is sorted by `i`: `rows[a]..rows[a + 1]` are the
+            // pairs of `a`, so a history finds its new pair among the two or
+            // three of its particle instead of by a search of the whole list.
+            let rows = &mut s.scratch.rows[..n + 1];
+            let mut t = 0;
+            for (a, r) in rows[..n].iter_mut().enumerate() {
+                *r = t as u32;
+                while t < np && new_pairs[t][0] as usize == a {
+                    t += 1;
+                }
+            }
+            rows[n] = t as u32;
+            let rows = &s.scratch.rows[..n + 1];
             s.vals_nxt.hist[..np * hl].fill(0.0);
             for (q, pair) in s.list.pairs[..s.list.len].iter().enumerate() {
                 let old = &s.vals.hist[q * hl..(q + 1) * hl];
@@ -487,7 +500,9 @@ impl<'a> Scene<'a> {
                 if flip {
                     core::mem::swap(&mut a, &mut b);
                 }
-                if let Some(t) = find_pair(new_pairs, a, b) {
+                let (r0, r1) = (rows[a as usize] as usize, rows[a as usize + 1] as usize);
+                if let Some(t) = new_pairs[r0..r1].iter().position(|p| p[1] == b) {
+                    let t = r0 + t;
                     let dst = &mut s.vals_nxt.hist[t * hl..(t + 1) * hl];
                     dst.copy_from_slice(old);
                     if flip {
