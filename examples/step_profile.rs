@@ -75,12 +75,14 @@ fn main() {
     let min = times[0];
     let st = sc.last_stats();
     println!(
-        "{kind} {} n={n}: {:.1} us/step (fastest block {:.1}), {:.3e} particle-steps/s, {rebuilds} rebuilds in {steps} steps, {:.2} contacts and {:.2} pairs per particle",
+        "{kind} {} n={n}: {:.1} us/step (fastest block {:.1}), {:.3e} particle-steps/s, {rebuilds} rebuilds in {steps} steps, {:.2} contacts and {:.2} pairs per particle, kinetic energy {:.3e}, largest speed {:.3e}",
         if frictional { "frictional" } else { "frictionless" },
         med * 1e6,
         min * 1e6,
         n as f64 / med,
         st.contacts as f64 / n as f64,
         sc.pairs().0.len() as f64 / n as f64,
+        st.kinetic_translational + st.kinetic_rotational,
+        sc.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max),
     );
 }

@@ -176,6 +176,24 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     Ok(st)
 }
 
+/// Pairs per chunk of the two-pass pair loop.
+const CHUNK: usize = 32;
+
+/// The geometry of one touching pair, between the two passes.
+#[derive(Clone, Copy, Default)]
+struct Geometry {
+    p: usize,
+    i: usize,
+    j: usize,
+    bx: Real,
+    by: Real,
+    nx: Real,
+    ny: Real,
+    delta: Real,
+    rho_i: Real,
+    rho_j: Real,
+}
+
 /// The arrays of one pair loop.
 struct PairIo<'a, 'b> {
     pairs: &'a [[u32; 2]],
@@ -247,119 +265,154 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
     // The run of pairs sharing `ci`: its force and torque in registers.
     let mut ci = usize::MAX;
     let (mut fxi, mut fyi, mut ti) = (0.0, 0.0, 0.0);
-    for p in 0..np {
-        let [i, j] = pairs[p];
-        let (i, j) = (i as usize, j as usize);
-        if i >= n || j >= n {
-            return Err(Status::IndexOutOfRange);
-        }
-        if i != ci {
-            if ci != usize::MAX {
-                force[ci] = Vec2::new(fxi, fyi);
-                torque[ci] = ti;
+    // Pairs go in chunks through two passes. The first finds the touching
+    // pairs and their geometry (the root and the divisions, independent
+    // from pair to pair, so the processor overlaps them); the second applies
+    // the law and adds the forces, without waiting on those long latencies.
+    let mut geo = [Geometry::default(); CHUNK];
+    let mut p0 = 0;
+    while p0 < np {
+        let p1 = (p0 + CHUNK).min(np);
+        let mut nt = 0;
+        for p in p0..p1 {
+            let [i, j] = pairs[p];
+            let (i, j) = (i as usize, j as usize);
+            if i >= n || j >= n {
+                return Err(Status::IndexOutOfRange);
             }
-            ci = i;
-            (fxi, fyi, ti) = (force[i].x, force[i].y, torque[i]);
-        }
-        let ri = radius[i];
-        let rj = radius[j];
-        let sh = shifts[p];
-        let (xi, xj) = (x[i], x[j]);
-        // b = (x_j + h n) - x_i; an interior pair (n = 0) adds nothing.
-        let (bx, by) = if sh == [0, 0] {
-            (xj.x - xi.x, xj.y - xi.y)
-        } else {
-            let (n0, n1) = (sh[0] as Real, sh[1] as Real);
-            (
-                (xj.x + (h00 * n0 + h01 * n1)) - xi.x,
-                (xj.y + (h10 * n0 + h11 * n1)) - xi.y,
-            )
-        };
-        let d2 = bx * bx + by * by;
-        let rs = ri + rj;
-        if d2 >= rs * rs {
-            for v in &mut hist[p * hl..(p + 1) * hl] {
-                *v = 0.0;
+            let ri = radius[i];
+            let rj = radius[j];
+            let sh = shifts[p];
+            let (xi, xj) = (x[i], x[j]);
+            // b = (x_j + h n) - x_i; an interior pair (n = 0) adds nothing.
+            let (bx, by) = if sh == [0, 0] {
+                (xj.x - xi.x, xj.y - xi.y)
+            } else {
+                let (n0, n1) = (sh[0] as Real, sh[1] as Real);
+                (
+                    (xj.x + (h00 * n0 + h01 * n1)) - xi.x,
+                    (xj.y + (h10 * n0 + h11 * n1)) - xi.y,
+                )
+            };
+            let d2 = bx * bx + by * by;
+            let rs = ri + rj;
+            if d2 >= rs * rs {
+                for v in &mut hist[p * hl..(p + 1) * hl] {
+                    *v = 0.0;
+                }
+                pair_force[p] = [0.0, 0.0];
+                continue;
             }
-            pair_force[p] = [0.0, 0.0];
-            continue;
-        }
-        let d = sqrt(d2);
-        let delta = rs - d;
-        let rmin = if ri < rj { ri } else { rj };
-        if d == 0.0 {
-            return Err(Status::OverlapTooLarge);
-        }
-        if !below_ratio(delta, rmin, st.max_overlap_ratio) {
-            let ratio = delta / rmin;
-            if ratio > fr.max_overlap_fraction {
+            let d = sqrt(d2);
+            let delta = rs - d;
+            let rmin = if ri < rj { ri } else { rj };
+            if d == 0.0 {
                 return Err(Status::OverlapTooLarge);
             }
-            if ratio > st.max_overlap_ratio {
-                st.max_overlap_ratio = ratio;
+            if !below_ratio(delta, rmin, st.max_overlap_ratio) {
+                let ratio = delta / rmin;
+                if ratio > fr.max_overlap_fraction {
+                    return Err(Status::OverlapTooLarge);
+                }
+                if ratio > st.max_overlap_ratio {
+                    st.max_overlap_ratio = ratio;
+                }
             }
+            geo[nt] = Geometry {
+                p,
+                i,
+                j,
+                bx,
+                by,
+                nx: bx / d,
+                ny: by / d,
+                delta,
+                rho_i: ri - 0.5 * delta,
+                rho_j: rj - 0.5 * delta,
+            };
+            nt += 1;
         }
-        let (nx, ny) = (bx / d, by / d);
-        // t = perp(n) = (-ny, nx).
-        let rho_i = ri - 0.5 * delta;
-        let rho_j = rj - 0.5 * delta;
-        let (vi, vj) = (v[i], v[j]);
-        let dvx = (vj.x - vi.x) + (l00 * bx + l01 * by);
-        let dvy = (vj.y - vi.y) + (l10 * bx + l11 * by);
-        let (mut dvex, mut dvey) = (dvx, dvy);
-        if weighted {
-            let (ei, ej) = (v_eval[i], v_eval[j]);
-            dvex += (ej.x - ei.x) * fr.eval_weight;
-            dvey += (ej.y - ei.y) * fr.eval_weight;
-        }
-        let inv_m = inv_mass[i] + inv_mass[j];
-        // Dropped by the compiler when the law does not read it.
-        let effective_mass = if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 };
-        let k = ContactKinematics {
-            overlap: delta,
-            normal_velocity: dvex * nx + dvey * ny,
-            tangential_velocity: (dvx * -ny + dvy * nx) - rho_i * omega[i] - rho_j * omega[j],
-            effective_mass,
-            pair_constant: if SCENE {
-                consts[p]
+        for g in &geo[..nt] {
+            let Geometry {
+                p,
+                i,
+                j,
+                bx,
+                by,
+                nx,
+                ny,
+                delta,
+                rho_i,
+                rho_j,
+            } = *g;
+            if i != ci {
+                if ci != usize::MAX {
+                    force[ci] = Vec2::new(fxi, fyi);
+                    torque[ci] = ti;
+                }
+                ci = i;
+                (fxi, fyi, ti) = (force[i].x, force[i].y, torque[i]);
+            }
+            // t = perp(n) = (-ny, nx).
+            let (vi, vj) = (v[i], v[j]);
+            let dvx = (vj.x - vi.x) + (l00 * bx + l01 * by);
+            let dvy = (vj.y - vi.y) + (l10 * bx + l11 * by);
+            let (mut dvex, mut dvey) = (dvx, dvy);
+            if weighted {
+                let (ei, ej) = (v_eval[i], v_eval[j]);
+                dvex += (ej.x - ei.x) * fr.eval_weight;
+                dvey += (ej.y - ei.y) * fr.eval_weight;
+            }
+            let inv_m = inv_mass[i] + inv_mass[j];
+            // Dropped by the compiler when the law does not read it.
+            let effective_mass = if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 };
+            let k = ContactKinematics {
+                overlap: delta,
+                normal_velocity: dvex * nx + dvey * ny,
+                tangential_velocity: (dvx * -ny + dvy * nx) - rho_i * omega[i] - rho_j * omega[j],
+                effective_mass,
+                pair_constant: if SCENE {
+                    consts[p]
+                } else {
+                    law.pair_constant(effective_mass)
+                },
+                dt: fr.dt,
+            };
+            let mut hbuf = [0.0; MAX_HISTORY];
+            let hb = &mut hbuf[..hl];
+            if SPLIT {
+                hb.copy_from_slice(&hist_old[p * hl..(p + 1) * hl]);
             } else {
-                law.pair_constant(effective_mass)
-            },
-            dt: fr.dt,
-        };
-        let mut hbuf = [0.0; MAX_HISTORY];
-        let hb = &mut hbuf[..hl];
-        if SPLIT {
-            hb.copy_from_slice(&hist_old[p * hl..(p + 1) * hl]);
-        } else {
-            hb.copy_from_slice(&hist[p * hl..(p + 1) * hl]);
+                hb.copy_from_slice(&hist[p * hl..(p + 1) * hl]);
+            }
+            let c = law.force(&k, hb);
+            hist[p * hl..(p + 1) * hl].copy_from_slice(hb);
+            pair_force[p] = [c.normal, c.tangential];
+            // f_j = fn n + ft t.
+            let fx = nx * c.normal + -ny * c.tangential;
+            let fy = ny * c.normal + nx * c.tangential;
+            fxi -= fx;
+            fyi -= fy;
+            ti -= rho_i * c.tangential;
+            if j == ci {
+                // A disk touching its own periodic image.
+                fxi += fx;
+                fyi += fy;
+                ti -= rho_j * c.tangential;
+            } else {
+                force[j].x += fx;
+                force[j].y += fy;
+                torque[j] -= rho_j * c.tangential;
+            }
+            let m2 = c.normal * c.normal + c.tangential * c.tangential;
+            if SCENE {
+                mag2[st.contacts] = m2;
+            } else {
+                st.force_sum += sqrt(m2);
+            }
+            st.contacts += 1;
         }
-        let c = law.force(&k, hb);
-        hist[p * hl..(p + 1) * hl].copy_from_slice(hb);
-        pair_force[p] = [c.normal, c.tangential];
-        // f_j = fn n + ft t.
-        let fx = nx * c.normal + -ny * c.tangential;
-        let fy = ny * c.normal + nx * c.tangential;
-        fxi -= fx;
-        fyi -= fy;
-        ti -= rho_i * c.tangential;
-        if j == ci {
-            // A disk touching its own periodic image.
-            fxi += fx;
-            fyi += fy;
-            ti -= rho_j * c.tangential;
-        } else {
-            force[j].x += fx;
-            force[j].y += fy;
-            torque[j] -= rho_j * c.tangential;
-        }
-        let m2 = c.normal * c.normal + c.tangential * c.tangential;
-        if SCENE {
-            mag2[st.contacts] = m2;
-        } else {
-            st.force_sum += sqrt(m2);
-        }
-        st.contacts += 1;
+        p0 = p1;
     }
     if ci != usize::MAX {
         force[ci] = Vec2::new(fxi, fyi);
