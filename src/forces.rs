@@ -87,8 +87,8 @@ fn below_ratio(delta: Real, rmin: Real, max: Real) -> bool {
 }
 
 /// Largest history length ([`ContactLaw::HISTORY`]) the force loops
-/// support.
-pub const MAX_HISTORY: usize = 4;
+/// support (checked when a law's loop is compiled).
+pub(crate) const MAX_HISTORY: usize = 4;
 
 /// Contact forces for a half pair list (each pair once).
 ///

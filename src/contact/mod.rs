@@ -53,7 +53,8 @@ pub struct ContactForce {
 
 /// A contact law. Implementors are small `Copy` parameter sets.
 pub trait ContactLaw: Copy {
-    /// Number of history values stored per contact.
+    /// Number of history values stored per contact (at most 4, checked
+    /// when the force loop of the law is compiled).
     const HISTORY: usize;
 
     /// The force of a touching contact. `hist` holds the history from the
