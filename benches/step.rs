@@ -5,18 +5,18 @@
 //! (mu = 0.5, kt = kn) and frictionless. Throughput is reported in
 //! particle-steps per second (criterion's "elements").
 //!
-//! `cargo bench --bench step` (set `DEM2D_BENCH_SIZES=4000,16000,64000`).
+//! `cargo bench --bench step` (4 000, 16 000 and 64 000 disks; `DEM2D_BENCH_SIZES=4000`
+//! picks sizes).
 
-mod common;
-
-use common::{dense, gas};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+mod common;
+use common::{dense, gas};
 
 fn sizes() -> Vec<usize> {
     std::env::var("DEM2D_BENCH_SIZES")
         .ok()
         .map(|s| s.split(',').filter_map(|v| v.trim().parse().ok()).collect())
-        .unwrap_or_else(|| vec![4000, 16000])
+        .unwrap_or_else(|| vec![4000, 16000, 64000])
 }
 
 fn bench_step(c: &mut Criterion) {

@@ -15,7 +15,7 @@
 //! `dv . t - rho_i w_i - rho_j w_j`.
 
 use crate::contact::{ContactKinematics, ContactLaw};
-use crate::geom::{shift_vec, sqrt, Mat2, Real, Shift, Vec2};
+use crate::geom::{sqrt, Mat2, Real, Shift, Vec2};
 use crate::status::{Result, Status};
 use crate::wall::Wall;
 
@@ -73,14 +73,33 @@ impl ForceStats {
     }
 }
 
+/// True when `delta / rmin`, rounded, cannot exceed `max` (a ratio already
+/// seen, so at most the overlap limit): then neither the largest ratio nor
+/// the limit test changes and the division is skipped. The test is
+/// conservative: `t = (max rmin)(1 - 2^-50)` with both roundings is below
+/// the exact `max rmin` whenever `t` is a normal number, so `delta < t`
+/// gives an exact quotient below `max`, which rounds to at most `max`.
+#[inline(always)]
+fn below_ratio(delta: Real, rmin: Real, max: Real) -> bool {
+    const SHRINK: Real = 1.0 - 1.0 / (1u64 << 50) as Real;
+    let t = max * rmin * SHRINK;
+    t >= Real::MIN_POSITIVE && delta < t
+}
+
+/// Largest history length ([`ContactLaw::HISTORY`]) the force loops
+/// support (checked when a law's loop is compiled).
+pub(crate) const MAX_HISTORY: usize = 4;
+
 /// Contact forces for a half pair list (each pair once).
 ///
 /// `pairs[p] = [i, j]` with image shift `shifts[p]`; histories are
 /// `L::HISTORY` values per pair in `hist`, updated in place (zeroed when a
-/// contact is open); `pair_force[p]` receives `[fn, ft]` (zero when open). Indices must be
-/// valid (the C layer checks them). Returns [`Status::OverlapTooLarge`]
-/// when an overlap exceeds the frame's limit; what was written is then
-/// garbage to the caller.
+/// contact is open); `pair_force[p]` receives `[fn, ft]` (zero when open).
+/// Returns [`Status::LengthMismatch`] when an array is shorter than the
+/// pair list or the bodies need, [`Status::IndexOutOfRange`] for a pair
+/// index beyond the bodies, and [`Status::OverlapTooLarge`] when an
+/// overlap exceeds the frame's limit; what was written is then garbage to
+/// the caller.
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces<L: ContactLaw>(
     law: &L,
@@ -93,58 +112,311 @@ pub fn pair_forces<L: ContactLaw>(
     force: &mut [Vec2],
     torque: &mut [Real],
 ) -> Result<ForceStats> {
+    let io = PairIo {
+        pairs,
+        shifts,
+        consts: &[],
+        hist_old: &[],
+        hist,
+        pair_force,
+        force,
+        torque,
+        mag2: &mut [],
+    };
+    pair_loop::<L, false, false>(law, b, fr, io)
+}
+
+/// The pair loop of a scene step: pair constants
+/// ([`ContactLaw::pair_constant`]) come from `consts`, computed at the
+/// list rebuild, and the histories of the previous step from `hist_old`
+/// when given (no copy between the buffers of a transactional step),
+/// otherwise from `hist` itself. `mag2` is scratch of at least one value per
+/// pair: the loop stores the squared force of each touching contact there
+/// and takes their roots in a separate pass
+/// ([`crate::geom::sum_of_roots`]), off the loop's critical path.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn pair_forces_listed<L: ContactLaw>(
+    law: &L,
+    b: &Bodies,
+    fr: &Frame,
+    pairs: &[[u32; 2]],
+    shifts: &[Shift],
+    consts: &[Real],
+    hist_old: Option<&[Real]>,
+    hist: &mut [Real],
+    pair_force: &mut [[Real; 2]],
+    force: &mut [Vec2],
+    torque: &mut [Real],
+    mag2: &mut [Real],
+) -> Result<ForceStats> {
+    if consts.len() < pairs.len() || mag2.len() < pairs.len() {
+        return Err(Status::LengthMismatch);
+    }
+    let io = PairIo {
+        pairs,
+        shifts,
+        consts,
+        hist_old: hist_old.unwrap_or(&[]),
+        hist,
+        pair_force,
+        force,
+        torque,
+        mag2,
+    };
+    let mut st = match hist_old {
+        Some(old) => {
+            if old.len() < pairs.len() * L::HISTORY {
+                return Err(Status::LengthMismatch);
+            }
+            pair_loop::<L, true, true>(law, b, fr, io)?
+        }
+        None => pair_loop::<L, false, true>(law, b, fr, io)?,
+    };
+    st.force_sum = crate::geom::sum_of_roots(&mag2[..st.contacts]);
+    Ok(st)
+}
+
+/// Pairs per chunk of the two-pass pair loop.
+const CHUNK: usize = 32;
+
+/// The geometry of one touching pair, between the two passes.
+#[derive(Clone, Copy, Default)]
+struct Geometry {
+    p: usize,
+    i: usize,
+    j: usize,
+    bx: Real,
+    by: Real,
+    nx: Real,
+    ny: Real,
+    delta: Real,
+    rho_i: Real,
+    rho_j: Real,
+}
+
+/// The arrays of one pair loop.
+struct PairIo<'a, 'b> {
+    pairs: &'a [[u32; 2]],
+    shifts: &'a [Shift],
+    consts: &'a [Real],
+    hist_old: &'a [Real],
+    hist: &'b mut [Real],
+    pair_force: &'b mut [[Real; 2]],
+    force: &'b mut [Vec2],
+    torque: &'b mut [Real],
+    mag2: &'b mut [Real],
+}
+
+/// The pair loop. With `SPLIT` the old histories come from `hist_old`,
+/// otherwise from `hist` itself. With `SCENE` the pair constants come from
+/// `consts` and the squared contact forces go to `mag2` (the caller sums
+/// their roots); otherwise the law computes the constants and the loop sums
+/// the force magnitudes itself.
+///
+/// Every array is cut to the length the loop indexes and every pair index
+/// is checked against the body count, so the compiler drops the per-access
+/// bounds checks. The force and torque on `i` are held in registers while
+/// consecutive pairs share `i` (a sorted half list lists all pairs of `i`
+/// together, and no pair of that run adds to `i` as its `j`, except a
+/// self-image pair, handled apart), which performs exactly the same
+/// operations in the same order as updating the arrays pair by pair.
+#[inline(always)]
+fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
+    law: &L,
+    b: &Bodies,
+    fr: &Frame,
+    io: PairIo,
+) -> Result<ForceStats> {
+    const { assert!(L::HISTORY <= MAX_HISTORY) };
     let hl = L::HISTORY;
+    let n = b.x.len();
+    let np = io.pairs.len();
+    let weighted = fr.eval_weight != 0.0;
+    if io.shifts.len() < np
+        || io.hist.len() < np * hl
+        || io.pair_force.len() < np
+        || b.v.len() < n
+        || (weighted && b.v_eval.len() < n)
+        || b.omega.len() < n
+        || b.radius.len() < n
+        || b.inv_mass.len() < n
+        || io.force.len() < n
+        || io.torque.len() < n
+    {
+        return Err(Status::LengthMismatch);
+    }
+    let (x, v, omega, radius, inv_mass) = (
+        &b.x[..n],
+        &b.v[..n],
+        &b.omega[..n],
+        &b.radius[..n],
+        &b.inv_mass[..n],
+    );
+    let v_eval = if weighted { &b.v_eval[..n] } else { &[] };
+    let (force, torque) = (&mut io.force[..n], &mut io.torque[..n]);
+    let pairs = io.pairs;
+    let (shifts, pair_force) = (&io.shifts[..np], &mut io.pair_force[..np]);
+    let (hist, hist_old) = (io.hist, io.hist_old);
+    let consts = if SCENE { &io.consts[..np] } else { &[] };
+    let mag2 = if SCENE { &mut io.mag2[..np] } else { &mut [] };
+    let (h00, h01, h10, h11) = (fr.h[(0, 0)], fr.h[(0, 1)], fr.h[(1, 0)], fr.h[(1, 1)]);
+    let (l00, l01, l10, l11) = (fr.l[(0, 0)], fr.l[(0, 1)], fr.l[(1, 0)], fr.l[(1, 1)]);
     let mut st = ForceStats::default();
-    for (p, (pair, n)) in pairs.iter().zip(shifts).enumerate() {
-        let i = pair[0] as usize;
-        let j = pair[1] as usize;
-        let ri = b.radius[i];
-        let rj = b.radius[j];
-        let branch = b.x[j] + shift_vec(&fr.h, *n) - b.x[i];
-        let d2 = branch.x * branch.x + branch.y * branch.y;
-        let rs = ri + rj;
-        let hp = &mut hist[p * hl..(p + 1) * hl];
-        if d2 >= rs * rs {
-            hp.fill(0.0);
-            pair_force[p] = [0.0, 0.0];
-            continue;
+    // The run of pairs sharing `ci`: its force and torque in registers.
+    let mut ci = usize::MAX;
+    let (mut fxi, mut fyi, mut ti) = (0.0, 0.0, 0.0);
+    // Pairs go in chunks through two passes. The first finds the touching
+    // pairs and their geometry (the root and the divisions, independent
+    // from pair to pair, so the processor overlaps them); the second applies
+    // the law and adds the forces, without waiting on those long latencies.
+    let mut geo = [Geometry::default(); CHUNK];
+    let mut p0 = 0;
+    while p0 < np {
+        let p1 = (p0 + CHUNK).min(np);
+        let mut nt = 0;
+        for p in p0..p1 {
+            let [i, j] = pairs[p];
+            let (i, j) = (i as usize, j as usize);
+            if i >= n || j >= n {
+                return Err(Status::IndexOutOfRange);
+            }
+            let ri = radius[i];
+            let rj = radius[j];
+            let sh = shifts[p];
+            let (xi, xj) = (x[i], x[j]);
+            // b = (x_j + h n) - x_i; an interior pair (n = 0) adds nothing.
+            let (bx, by) = if sh == [0, 0] {
+                (xj.x - xi.x, xj.y - xi.y)
+            } else {
+                let (n0, n1) = (sh[0] as Real, sh[1] as Real);
+                (
+                    (xj.x + (h00 * n0 + h01 * n1)) - xi.x,
+                    (xj.y + (h10 * n0 + h11 * n1)) - xi.y,
+                )
+            };
+            let d2 = bx * bx + by * by;
+            let rs = ri + rj;
+            if d2 >= rs * rs {
+                for v in &mut hist[p * hl..(p + 1) * hl] {
+                    *v = 0.0;
+                }
+                pair_force[p] = [0.0, 0.0];
+                continue;
+            }
+            let d = sqrt(d2);
+            let delta = rs - d;
+            let rmin = if ri < rj { ri } else { rj };
+            if d == 0.0 {
+                return Err(Status::OverlapTooLarge);
+            }
+            if !below_ratio(delta, rmin, st.max_overlap_ratio) {
+                let ratio = delta / rmin;
+                if ratio > fr.max_overlap_fraction {
+                    return Err(Status::OverlapTooLarge);
+                }
+                if ratio > st.max_overlap_ratio {
+                    st.max_overlap_ratio = ratio;
+                }
+            }
+            geo[nt] = Geometry {
+                p,
+                i,
+                j,
+                bx,
+                by,
+                nx: bx / d,
+                ny: by / d,
+                delta,
+                rho_i: ri - 0.5 * delta,
+                rho_j: rj - 0.5 * delta,
+            };
+            nt += 1;
         }
-        let d = sqrt(d2);
-        let delta = rs - d;
-        let rmin = if ri < rj { ri } else { rj };
-        let ratio = delta / rmin;
-        if ratio > fr.max_overlap_fraction || d == 0.0 {
-            return Err(Status::OverlapTooLarge);
+        for g in &geo[..nt] {
+            let Geometry {
+                p,
+                i,
+                j,
+                bx,
+                by,
+                nx,
+                ny,
+                delta,
+                rho_i,
+                rho_j,
+            } = *g;
+            if i != ci {
+                if ci != usize::MAX {
+                    force[ci] = Vec2::new(fxi, fyi);
+                    torque[ci] = ti;
+                }
+                ci = i;
+                (fxi, fyi, ti) = (force[i].x, force[i].y, torque[i]);
+            }
+            // t = perp(n) = (-ny, nx).
+            let (vi, vj) = (v[i], v[j]);
+            let dvx = (vj.x - vi.x) + (l00 * bx + l01 * by);
+            let dvy = (vj.y - vi.y) + (l10 * bx + l11 * by);
+            let (mut dvex, mut dvey) = (dvx, dvy);
+            if weighted {
+                let (ei, ej) = (v_eval[i], v_eval[j]);
+                dvex += (ej.x - ei.x) * fr.eval_weight;
+                dvey += (ej.y - ei.y) * fr.eval_weight;
+            }
+            let inv_m = inv_mass[i] + inv_mass[j];
+            // Dropped by the compiler when the law does not read it.
+            let effective_mass = if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 };
+            let k = ContactKinematics {
+                overlap: delta,
+                normal_velocity: dvex * nx + dvey * ny,
+                tangential_velocity: (dvx * -ny + dvy * nx) - rho_i * omega[i] - rho_j * omega[j],
+                effective_mass,
+                pair_constant: if SCENE {
+                    consts[p]
+                } else {
+                    law.pair_constant(effective_mass)
+                },
+                dt: fr.dt,
+            };
+            let mut hbuf = [0.0; MAX_HISTORY];
+            let hb = &mut hbuf[..hl];
+            if SPLIT {
+                hb.copy_from_slice(&hist_old[p * hl..(p + 1) * hl]);
+            } else {
+                hb.copy_from_slice(&hist[p * hl..(p + 1) * hl]);
+            }
+            let c = law.force(&k, hb);
+            hist[p * hl..(p + 1) * hl].copy_from_slice(hb);
+            pair_force[p] = [c.normal, c.tangential];
+            // f_j = fn n + ft t.
+            let fx = nx * c.normal + -ny * c.tangential;
+            let fy = ny * c.normal + nx * c.tangential;
+            fxi -= fx;
+            fyi -= fy;
+            ti -= rho_i * c.tangential;
+            if j == ci {
+                // A disk touching its own periodic image.
+                fxi += fx;
+                fyi += fy;
+                ti -= rho_j * c.tangential;
+            } else {
+                force[j].x += fx;
+                force[j].y += fy;
+                torque[j] -= rho_j * c.tangential;
+            }
+            let m2 = c.normal * c.normal + c.tangential * c.tangential;
+            if SCENE {
+                mag2[st.contacts] = m2;
+            } else {
+                st.force_sum += sqrt(m2);
+            }
+            st.contacts += 1;
         }
-        if ratio > st.max_overlap_ratio {
-            st.max_overlap_ratio = ratio;
-        }
-        let nrm = branch / d;
-        let tan = Vec2::new(-nrm.y, nrm.x);
-        let rho_i = ri - 0.5 * delta;
-        let rho_j = rj - 0.5 * delta;
-        let dv = b.v[j] - b.v[i] + fr.l * branch;
-        let mut dve = dv;
-        if fr.eval_weight != 0.0 {
-            dve += (b.v_eval[j] - b.v_eval[i]) * fr.eval_weight;
-        }
-        let inv_m = b.inv_mass[i] + b.inv_mass[j];
-        let k = ContactKinematics {
-            overlap: delta,
-            normal_velocity: dve.dot(&nrm),
-            tangential_velocity: dv.dot(&tan) - rho_i * b.omega[i] - rho_j * b.omega[j],
-            effective_mass: if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 },
-            dt: fr.dt,
-        };
-        let c = law.force(&k, hp);
-        pair_force[p] = [c.normal, c.tangential];
-        let fj = nrm * c.normal + tan * c.tangential;
-        force[i] -= fj;
-        force[j] += fj;
-        torque[i] -= rho_i * c.tangential;
-        torque[j] -= rho_j * c.tangential;
-        st.contacts += 1;
-        st.force_sum += sqrt(c.normal * c.normal + c.tangential * c.tangential);
+        p0 = p1;
+    }
+    if ci != usize::MAX {
+        force[ci] = Vec2::new(fxi, fyi);
+        torque[ci] = ti;
     }
     Ok(st)
 }
@@ -196,15 +468,17 @@ pub fn wall_forces<L: ContactLaw>(
         if fr.eval_weight != 0.0 {
             dve += b.v_eval[i] * fr.eval_weight;
         }
+        let effective_mass = if b.inv_mass[i] > 0.0 {
+            1.0 / b.inv_mass[i]
+        } else {
+            0.0
+        };
         let k = ContactKinematics {
             overlap: delta,
             normal_velocity: dve.dot(&nrm),
             tangential_velocity: dv.dot(&tan) - rho * b.omega[i],
-            effective_mass: if b.inv_mass[i] > 0.0 {
-                1.0 / b.inv_mass[i]
-            } else {
-                0.0
-            },
+            effective_mass,
+            pair_constant: law.pair_constant(effective_mass),
             dt: fr.dt,
         };
         let c = law.force(&k, hp);

@@ -7,15 +7,27 @@ use super::{ContactForce, ContactKinematics, ContactLaw};
 use crate::geom::{sqrt, Real};
 
 /// Normal force of a linear spring-dashpot without tension:
-/// `fn = max(0, kn overlap - cn v_n)`, `cn = 2 zeta sqrt(m_eff kn)`.
+/// `fn = max(0, kn overlap - cn v_n)`, with `cn` the pair constant
+/// ([`dashpot_coefficient`]).
 #[inline(always)]
 fn normal_force(kn: Real, zeta: Real, k: &ContactKinematics) -> Real {
     let mut f = kn * k.overlap;
     if zeta > 0.0 {
-        f -= 2.0 * zeta * sqrt(k.effective_mass * kn) * k.normal_velocity;
+        f -= k.pair_constant * k.normal_velocity;
     }
     if f > 0.0 {
         f
+    } else {
+        0.0
+    }
+}
+
+/// The normal dashpot coefficient `cn = 2 zeta sqrt(m_eff kn)` (force time
+/// / length; 0 without damping), the pair constant of both linear laws.
+#[inline(always)]
+pub fn dashpot_coefficient(kn: Real, zeta: Real, effective_mass: Real) -> Real {
+    if zeta > 0.0 {
+        2.0 * zeta * sqrt(effective_mass * kn)
     } else {
         0.0
     }
@@ -40,6 +52,11 @@ impl ContactLaw for Frictionless {
             normal: normal_force(self.kn, self.damping_ratio, k),
             tangential: 0.0,
         }
+    }
+
+    #[inline(always)]
+    fn pair_constant(&self, effective_mass: Real) -> Real {
+        dashpot_coefficient(self.kn, self.damping_ratio, effective_mass)
     }
 
     fn stiffness(&self) -> (Real, Real) {
@@ -94,17 +111,22 @@ impl ContactLaw for LinearCoulomb {
                 du *= k.overlap / approach;
             }
         }
-        let mut ft = hist[0] - self.kt * du;
-        if ft > limit {
-            ft = limit;
-        } else if ft < -limit {
-            ft = -limit;
-        }
+        // The Coulomb cap as two selects (`limit >= 0`, so the second never
+        // undoes the first), which compile without branches: whether a
+        // contact slides is not predictable from one contact to the next.
+        let ft = hist[0] - self.kt * du;
+        let ft = if ft > limit { limit } else { ft };
+        let ft = if ft < -limit { -limit } else { ft };
         hist[0] = ft;
         ContactForce {
             normal: fnorm,
             tangential: ft,
         }
+    }
+
+    #[inline(always)]
+    fn pair_constant(&self, effective_mass: Real) -> Real {
+        dashpot_coefficient(self.kn, self.damping_ratio, effective_mass)
     }
 
     fn stiffness(&self) -> (Real, Real) {

@@ -51,6 +51,10 @@ struct Static<'a> {
     radius: &'a mut [Real],
     inv_mass: &'a mut [Real],
     inv_inertia: &'a mut [Real],
+    /// `1 / inv_mass` and `1 / inv_inertia`, kept so that the step divides
+    /// nothing per particle.
+    mass: &'a mut [Real],
+    inertia: &'a mut [Real],
     id: &'a mut [u32],
     x_ref: &'a mut [Vec2],
 }
@@ -59,6 +63,8 @@ struct Static<'a> {
 struct PairList<'a> {
     pairs: &'a mut [[u32; 2]],
     shifts: &'a mut [Shift],
+    /// The contact law's constant of each pair, set at the rebuild.
+    consts: &'a mut [Real],
     len: usize,
 }
 
@@ -85,6 +91,13 @@ struct Scratch<'a> {
     bin: &'a mut [u32],
     counts: &'a mut [u32],
     perm: &'a mut [u32],
+    /// Start of each particle's pairs in a new list (`n + 1` entries), for
+    /// the history transfer at rebuilds.
+    rows: &'a mut [u32],
+    /// Squared contact forces (one per pair), then squared unbalanced
+    /// forces (one per particle), whose roots the step sums apart from the
+    /// loops that produce them.
+    mag2: &'a mut [Real],
 }
 
 struct Storage<'a> {
@@ -120,6 +133,8 @@ fn statics<'a>(a: &mut Arena<'a>, n: usize) -> Result<Static<'a>> {
         radius: a.take(n)?,
         inv_mass: a.take(n)?,
         inv_inertia: a.take(n)?,
+        mass: a.take(n)?,
+        inertia: a.take(n)?,
         id: a.take(n)?,
         x_ref: a.take(n)?,
     })
@@ -145,11 +160,13 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
         list: PairList {
             pairs: a.take(c.pairs)?,
             shifts: a.take(c.pairs)?,
+            consts: a.take(c.pairs)?,
             len: 0,
         },
         list_nxt: PairList {
             pairs: a.take(c.pairs)?,
             shifts: a.take(c.pairs)?,
+            consts: a.take(c.pairs)?,
             len: 0,
         },
         vals: pair_values(a, c, hl)?,
@@ -171,6 +188,8 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
             bin: a.take(n)?,
             counts: a.take(c.bins.max(9) + 1)?,
             perm: a.take(n)?,
+            rows: a.take(n + 1)?,
+            mag2: a.take(c.pairs.max(n))?,
         },
     })
 }
@@ -329,6 +348,8 @@ impl<'a> Scene<'a> {
         st.radius[k] = d.radius;
         st.inv_mass[k] = 1.0 / mass;
         st.inv_inertia[k] = 2.0 / (mass * d.radius * d.radius);
+        st.mass[k] = 1.0 / st.inv_mass[k];
+        st.inertia[k] = 1.0 / st.inv_inertia[k];
         st.id[k] = k as u32;
         st.x_ref[k] = d.x;
         self.n += 1;

@@ -1,0 +1,88 @@
+//! Steps one of the bench scenes many times, for profilers and quick
+//! timings: `cargo run --release --example step_profile -- dense|gas
+//! frictional|frictionless [n] [steps] [skin]` (defaults: dense frictional
+//! 4000 2000, the bench's skin 0.1). Prints the median (and the fastest) time per step over five
+//! blocks (time on a CPU, not waiting for one, where Linux says it),
+//! the particle-steps per second and the number of pair-list rebuilds.
+//!
+//! Under callgrind, count only the timed steps:
+//! `valgrind --tool=callgrind --collect-atstart=no --toggle-collect=step_profile::run
+//! target/release/examples/step_profile dense frictional 4000 200`.
+
+#[path = "../benches/common/mod.rs"]
+mod common;
+
+use dem2d::geom::Real;
+use dem2d::scene::Scene;
+use std::time::Instant;
+
+/// Nanoseconds this thread has run on a CPU (Linux), so that time spent
+/// waiting for a core on a shared machine is not counted; wall time
+/// elsewhere.
+fn cpu_ns(wall: Instant) -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| wall.elapsed().as_nanos() as u64)
+}
+
+/// The timed part: `steps` steps; returns the rebuild count.
+#[inline(never)]
+fn run(sc: &mut Scene, dt: Real, steps: usize) -> usize {
+    let mut rebuilds = 0;
+    for _ in 0..steps {
+        rebuilds += sc.step(dt).expect("step").rebuilt as usize;
+    }
+    rebuilds
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let kind = args.get(1).map_or("dense", |s| s.as_str());
+    let frictional = args.get(2).map_or(true, |s| s != "frictionless");
+    let n: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(4000);
+    let steps: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(2000);
+    let skin: Option<Real> = args.get(5).and_then(|s| s.parse().ok());
+    let mut sc = match kind {
+        "gas" => common::gas(n, frictional),
+        _ => common::dense(n, frictional),
+    };
+    if let Some(skin) = skin {
+        // The scene is prepared with the bench's skin; only the timed steps
+        // use another.
+        let mut p = *sc.params();
+        p.skin = skin;
+        sc.set_params(p).expect("skin");
+    }
+    let dt = sc.default_time_step();
+    sc.step(dt).expect("step");
+    // Five blocks: long enough that the tick-granular CPU clock (a few ms)
+    // does not show.
+    let block = (steps / 5).max(1);
+    let mut times = Vec::new();
+    let mut rebuilds = 0;
+    let mut done = 0;
+    let start = Instant::now();
+    while done < steps {
+        let k = block.min(steps - done);
+        let t = cpu_ns(start);
+        rebuilds += run(&mut sc, dt, k);
+        times.push((cpu_ns(start) - t) as f64 * 1e-9 / k as f64);
+        done += k;
+    }
+    times.sort_by(|a, b| a.total_cmp(b));
+    let med = times[times.len() / 2];
+    let min = times[0];
+    let st = sc.last_stats();
+    println!(
+        "{kind} {} n={n}: {:.1} us/step (fastest block {:.1}), {:.3e} particle-steps/s, {rebuilds} rebuilds in {steps} steps, {:.2} contacts and {:.2} pairs per particle, kinetic energy {:.3e}, largest speed {:.3e}",
+        if frictional { "frictional" } else { "frictionless" },
+        med * 1e6,
+        min * 1e6,
+        n as f64 / med,
+        st.contacts as f64 / n as f64,
+        sc.pairs().0.len() as f64 / n as f64,
+        st.kinetic_translational + st.kinetic_rotational,
+        sc.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max),
+    );
+}
