@@ -188,10 +188,10 @@ fn array_bytes(n: usize, nw: usize, np: usize, nwp: usize, hl: usize) -> usize {
     let v2 = core::mem::size_of::<Vec2>();
     let wall = core::mem::size_of::<crate::wall::Wall>();
     let dynamic = 3 * v2 + 3 * 8;
-    let statics = 3 * 8 + 4 + v2;
+    let statics = 5 * 8 + 4 + v2;
     let scratch = v2 + 8;
     n * (dynamic + statics + scratch)
-        + np * (8 + 8 + 8 * hl + 16)
+        + np * (8 + 8 + 8 + 8 * hl + 16)
         + nwp * (8 * hl + 16 + 8)
         + nw * (2 * v2 + wall)
 }
@@ -242,10 +242,13 @@ impl<'a> Scene<'a> {
         w.plain(&st.radius[..n]);
         w.plain(&st.inv_mass[..n]);
         w.plain(&st.inv_inertia[..n]);
+        w.plain(&st.mass[..n]);
+        w.plain(&st.inertia[..n]);
         w.plain(&st.id[..n]);
         w.plain(&st.x_ref[..n]);
         w.plain(&s.list.pairs[..np]);
         w.plain(&s.list.shifts[..np]);
+        w.plain(&s.list.consts[..np]);
         w.plain(&s.vals.hist[..np * hl]);
         w.plain(&s.vals.force[..np]);
         w.plain(&s.vals.wall_hist[..nwp * hl]);
@@ -383,10 +386,13 @@ impl<'a> Scene<'a> {
         r.plain(&mut st.radius[..n])?;
         r.plain(&mut st.inv_mass[..n])?;
         r.plain(&mut st.inv_inertia[..n])?;
+        r.plain(&mut st.mass[..n])?;
+        r.plain(&mut st.inertia[..n])?;
         r.plain(&mut st.id[..n])?;
         r.plain(&mut st.x_ref[..n])?;
         r.plain(&mut s.list.pairs[..np])?;
         r.plain(&mut s.list.shifts[..np])?;
+        r.plain(&mut s.list.consts[..np])?;
         r.plain(&mut s.vals.hist[..np * hl])?;
         r.plain(&mut s.vals.force[..np])?;
         r.plain(&mut s.vals.wall_hist[..nwp * hl])?;
