@@ -911,6 +911,37 @@ dem2d_status dem2d_scene_get_cell(struct dem2d_scene *scene, double *h);
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_get_spins(struct dem2d_scene *scene, double *omega, size_t len);
 
+// Copies the touching contacts (listed pairs whose normal force is
+// positive) in particle ids: `pairs` gets `2 n` ids `(i, j)`, `shifts`
+// `2 n` image shifts (`j` is seen at `x_j + h shift` from `i`), `forces`
+// `2 n` values `(f_n, f_t)`: the force on `j` is `f_n n + f_t t`, with `n`
+// the unit branch vector from `i` to `j` and `t` = `n` turned a quarter
+// turn counter-clockwise (`f_n > 0` pushes apart). `capacity` is the
+// number of contacts each array holds (`2 capacity` values). `*n_contacts`
+// always receives the count; when it exceeds `capacity` the call returns
+// `DEM2D_STATUS_BUFFER_TOO_SMALL` and writes nothing else (a size query:
+// NULL arrays with capacity 0). The arrays are borrowed for the call;
+// they feed `dem2d_voidcell_analyse` directly, with `dem2d_scene_get_positions`
+// for the positions.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_get_contacts(struct dem2d_scene *scene,
+                                      uint32_t *pairs,
+                                      int32_t *shifts,
+                                      double *forces,
+                                      size_t capacity,
+                                      size_t *n_contacts);
+
 // Writes the default options (threshold 0, radius-split contact points,
 // no spins in the contact form, fractions 0.2 / 0.1 / 0.1, computed D50,
 // slip angle 0, sense +1).

@@ -746,3 +746,73 @@ fn copy_by_id(ids: &[u32], v: &[Vec2], dst: &mut [f64]) -> Result<()> {
     }
     Ok(())
 }
+
+/// Copies the touching contacts (listed pairs whose normal force is
+/// positive) in particle ids: `pairs` gets `2 n` ids `(i, j)`, `shifts`
+/// `2 n` image shifts (`j` is seen at `x_j + h shift` from `i`), `forces`
+/// `2 n` values `(f_n, f_t)`: the force on `j` is `f_n n + f_t t`, with `n`
+/// the unit branch vector from `i` to `j` and `t` = `n` turned a quarter
+/// turn counter-clockwise (`f_n > 0` pushes apart). `capacity` is the
+/// number of contacts each array holds (`2 capacity` values). `*n_contacts`
+/// always receives the count; when it exceeds `capacity` the call returns
+/// `DEM2D_STATUS_BUFFER_TOO_SMALL` and writes nothing else (a size query:
+/// NULL arrays with capacity 0). The arrays are borrowed for the call;
+/// they feed `dem2d_voidcell_analyse` directly, with `dem2d_scene_get_positions`
+/// for the positions.
+///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene or required output
+/// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+/// is written. Not thread-safe on one scene; distinct scenes may be used
+/// from distinct threads.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_get_contacts(
+    scene: *mut dem2d_scene,
+    pairs: *mut u32,
+    shifts: *mut i32,
+    forces: *mut f64,
+    capacity: usize,
+    n_contacts: *mut usize,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract; a non-null `n_contacts` lends one size_t.
+        let s = unsafe { handle(scene)? };
+        let count = unsafe { out(n_contacts)? };
+        let touching = s.pair_forces().iter().filter(|f| f[0] > 0.0).count();
+        let two = capacity.checked_mul(2).ok_or(Status::InvalidArgument)?;
+        // SAFETY: the caller lends `2 capacity` values in each array.
+        let (p, sh, f) = unsafe {
+            (
+                slice_mut(pairs, two)?,
+                slice_mut(shifts, two)?,
+                slice_mut(forces, two)?,
+            )
+        };
+        *count = touching;
+        if touching > capacity {
+            return Err(Status::BufferTooSmall);
+        }
+        let ids = s.ids();
+        let (list, image) = s.pairs();
+        let mut k = 0;
+        for ((pair, n), fv) in list.iter().zip(image).zip(s.pair_forces()) {
+            if fv[0] <= 0.0 {
+                continue;
+            }
+            p[2 * k] = ids[pair[0] as usize];
+            p[2 * k + 1] = ids[pair[1] as usize];
+            sh[2 * k] = n[0];
+            sh[2 * k + 1] = n[1];
+            f[2 * k] = fv[0];
+            f[2 * k + 1] = fv[1];
+            k += 1;
+        }
+        Ok(())
+    })
+}
