@@ -204,3 +204,33 @@ fn servo_rate_is_proportional_and_capped() {
     assert_eq!(s.rate(-10.0, -10.0, 1e5, 0.1), 0.0);
     assert!(Servo { gain: 1.5, ..s }.validate().is_err());
 }
+
+#[test]
+fn compaction_to_a_void_ratio_stops_exactly_at_it() {
+    let mut sc = sample(200, 0.0);
+    let dt = sc.default_time_step();
+    let e0 = 0.17;
+    let c = Compaction {
+        target: CompactionTarget::VoidRatio(e0),
+        max_rate: 0.2,
+        approach_rate: 3e-3,
+        taper: 0.05,
+        servo: Servo::default(),
+        equilibrium: Equilibrium {
+            unbalanced_ratio: 0.05,
+            stress_tolerance: 1.0,
+            ..Equilibrium::default()
+        },
+        max_steps: 400_000,
+    };
+    let r = compact(&mut sc, &c, dt, |_| {}).unwrap();
+    assert!(r.converged, "{r:?}");
+    // The last compaction step lands on the target (to round-off of the
+    // cell product), and the cell stays there while the packing settles.
+    assert!((r.void_ratio - e0).abs() <= 1e-12 * e0, "{r:?}");
+    assert!(
+        r.pressure > 0.0,
+        "denser than jamming: the packing carries load"
+    );
+    assert_eq!(sc.cell().l, dem2d::geom::Mat2::zeros());
+}
