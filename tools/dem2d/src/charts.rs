@@ -20,8 +20,8 @@ pub fn stress_strain(o: &Outcome, sf: &SceneFile, path: &Path) -> DrawResult {
     let root = SVGBackend::new(path, (900, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
     let (top, bottom) = root.split_vertically(560);
-    let mut pts: Vec<(f64, f64)> = vec![(0.0, 0.0)];
-    let mut vol: Vec<(f64, f64)> = vec![(0.0, 0.0)];
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    let mut vol: Vec<(f64, f64)> = Vec::new();
     for r in &o.series {
         let s = r.stress;
         pts.push((100.0 * r.strain_vertical, (s[(0, 0)] - s[(1, 1)]) / o.p0));

@@ -254,6 +254,22 @@ pub fn run(
         .iter()
         .map(|&(a, _)| (a == 0).then(|| State::capture(&scene, 0.0)))
         .collect();
+    // Row 0 of the series: the state the loading starts from (its deviator
+    // need not be zero: isotropic compaction leaves some anisotropy).
+    let st = *scene.last_stats();
+    let initial = IncrementRecord {
+        index: 0,
+        strain_vertical: 0.0,
+        strain_horizontal: 0.0,
+        strain_volumetric: 0.0,
+        stress: scene.stress(false),
+        steps: 0,
+        unbalanced_ratio: st.unbalanced_ratio,
+        coordination: scene.coordination(),
+        kinetic_energy: st.kinetic_translational + st.kinetic_rotational,
+        lateral_error: 0.0,
+        converged: held.converged,
+    };
     let loading = Loading {
         scene,
         run,
@@ -262,7 +278,7 @@ pub fn run(
         d50,
         compacted,
         held,
-        series: Vec::new(),
+        series: vec![initial],
         snapshot_lines: Vec::new(),
         steps,
     };
@@ -426,7 +442,7 @@ pub fn load(
             return Ok(None);
         }
     }
-    let unconverged = l.series.iter().filter(|r| !r.converged).count();
+    let unconverged = l.series[1..].iter().filter(|r| !r.converged).count();
     obs.finish(&format!(
         "{total} increments to {:.3} % ({unconverged} reached the step cap)",
         100.0 * sf.loading.final_strain

@@ -473,18 +473,45 @@ fn summary(sf: &SceneFile, o: &Outcome, wall: f64) -> String {
         let band = o.series.iter().map(|r| r.lateral_error).fold(0.0, f64::max);
         let _ = writeln!(
             s,
-            "loading: {} increments to {:.3} %, final (s22 - s11)/p0 = {:.4}, peak {:.4}, volumetric strain {:.3} %",
-            o.series.len(),
+            "loading: {} increments to {:.3} %, (s22 - s11)/p0 from {:.4} to {:.4}, peak {:.4}, volumetric strain {:.3} %",
+            o.series.len() - 1,
             100.0 * last.strain_vertical,
+            dev(&o.series[0]),
             dev(last),
             peak,
             100.0 * last.strain_volumetric
         );
+        // Tangent stiffness d((s22 - s11)/p0)/d(strain) around the papers'
+        // two states, against the initial one: elastic means a ratio near 1.
+        let tangent = |e: f64| -> Option<f64> {
+            let k = o.series.iter().position(|r| r.strain_vertical >= e)?;
+            let (a, b) = (k.saturating_sub(5), (k + 5).min(o.series.len() - 1));
+            let (ra, rb) = (&o.series[a], &o.series[b]);
+            (rb.strain_vertical > ra.strain_vertical)
+                .then(|| (dev(rb) - dev(ra)) / (rb.strain_vertical - ra.strain_vertical))
+        };
+        let n0 = 4.min(o.series.len() - 1);
+        if n0 > 0 {
+            let t0 = (dev(&o.series[n0]) - dev(&o.series[0])) / o.series[n0].strain_vertical;
+            let mut line =
+                format!("tangent stiffness (s22 - s11)/p0 per unit strain: initial {t0:.4e}");
+            for e in [2e-4, 5e-3] {
+                if let Some(t) = tangent(e) {
+                    line += &format!(
+                        ", at {:.2} %: {:.4e} ({:.3} of initial)",
+                        100.0 * e,
+                        t,
+                        t / t0
+                    );
+                }
+            }
+            let _ = writeln!(s, "{line}");
+        }
         let _ = writeln!(
             s,
             "lateral stress held within {:.3} % of p0 at every increment end; {} increments hit the step cap",
             100.0 * band,
-            o.series.iter().filter(|r| !r.converged).count()
+            o.series[1..].iter().filter(|r| !r.converged).count()
         );
     }
     for line in &o.snapshot_lines {

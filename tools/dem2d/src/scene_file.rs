@@ -83,7 +83,8 @@ pub struct Integration {
 pub struct Compaction {
     /// `pressure` or `void-ratio`.
     pub target: String,
-    /// Target mean stress p0 (force / length^2) when `target = "pressure"`.
+    /// Target mean stress p0 (force / length^2) when `target = "pressure"`
+    /// (default 3e-4 kn: nearly elastic at 0.02 %, largely plastic at 0.5 %).
     pub pressure: f64,
     /// Target void ratio when `target = "void-ratio"` (seed 001: 0.1803).
     pub void_ratio: f64,
@@ -197,7 +198,7 @@ impl Default for Compaction {
     fn default() -> Self {
         Compaction {
             target: "pressure".into(),
-            pressure: 10.0,
+            pressure: 30.0,
             void_ratio: 0.1803,
             mu: 0.0,
             max_rate: 0.2,

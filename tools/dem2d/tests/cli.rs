@@ -58,11 +58,13 @@ fn a_tiny_scene_runs_end_to_end_and_its_outputs_parse() {
     assert!(st.success());
     let (head, rows) = csv(&out.join("series.csv"));
     assert_eq!(head[0], "increment");
-    assert_eq!(rows.len(), 10);
+    // Row 0 is the starting state, then one row per increment.
+    assert_eq!(rows.len(), 11);
     let sv = head.iter().position(|h| h == "strain_vertical").unwrap();
     for (k, r) in rows.iter().enumerate() {
         // The vertical strain follows the program.
-        assert!((r[sv] - 2e-5 * (k + 1) as f64).abs() < 1e-12);
+        assert_eq!(r[0], k as f64);
+        assert!((r[sv] - 2e-5 * k as f64).abs() < 1e-12);
     }
     let snap = out.join("snapshot_0.0020pct");
     let (ch, cells) = csv(&snap.join("cells.csv"));
