@@ -3,6 +3,7 @@
 //! ```text
 //! dem2d run [SCENE.toml] [--quick] [--out DIR] [--force] [--quiet]
 //! dem2d scene [--quick]        print the default scene file
+//! dem2d study speed-accuracy [--out DIR] [--quick]
 //! ```
 
 mod charts;
@@ -10,6 +11,7 @@ mod experiment;
 mod output;
 mod scene_file;
 mod snapshot;
+mod study;
 
 use experiment::{Observer, Outcome};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -26,7 +28,9 @@ const USAGE: &str = "usage:
       series, snapshots, charts, maps and VTK files into the output folder.
       An existing output folder is only reused with --force.
   dem2d scene [--quick]
-      Prints the default scene file (every field, with its default).";
+      Prints the default scene file (every field, with its default).
+  dem2d study speed-accuracy [--out DIR] [--quick] [--quiet]
+      The speed-against-accuracy study (CSV and SVG into docs/charts).";
 
 struct Bar {
     bar: Option<ProgressBar>,
@@ -94,6 +98,9 @@ fn main() -> ExitCode {
 fn real_main(args: &[String]) -> Result<(), String> {
     let mut it = args.iter();
     let cmd = it.next().map(String::as_str).unwrap_or("--help");
+    if cmd == "study" {
+        return study::main(&args[1..]);
+    }
     let mut file: Option<PathBuf> = None;
     let (mut quick, mut force, mut quiet) = (false, false, false);
     let mut out: Option<PathBuf> = None;
