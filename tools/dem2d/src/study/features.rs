@@ -21,6 +21,17 @@ use dem2d::wall::Wall;
 use plotters::prelude::*;
 use std::time::Instant;
 
+/// What [`time_steps`] measured of one scene.
+#[derive(Clone, Copy, Debug)]
+struct Timing {
+    /// Median seconds per step.
+    median: f64,
+    /// Fastest sample's seconds per step.
+    fastest: f64,
+    /// Fraction of the timed steps that rebuilt the pair list.
+    rebuild_fraction: f64,
+}
+
 /// Seconds per step of every scene: the median and the fastest of `reps`
 /// interleaved samples of `steps` steps.
 fn time_steps(
@@ -28,24 +39,32 @@ fn time_steps(
     dt: Real,
     steps: u64,
     reps: usize,
-) -> Result<Vec<(f64, f64)>, String> {
+) -> Result<Vec<Timing>, String> {
     for (_, sc) in scenes.iter_mut() {
         for _ in 0..3 {
             sc.step(dt).map_err(err("warm-up"))?;
         }
     }
     let mut t = vec![Vec::new(); scenes.len()];
+    let mut rebuilt = vec![0u64; scenes.len()];
     for _ in 0..reps {
         for (k, (_, sc)) in scenes.iter_mut().enumerate() {
             let t0 = Instant::now();
             for _ in 0..steps {
-                sc.step(dt).map_err(err("timed step"))?;
+                if sc.step(dt).map_err(err("timed step"))?.rebuilt {
+                    rebuilt[k] += 1;
+                }
             }
             t[k].push(t0.elapsed().as_secs_f64() / steps as f64);
         }
     }
     Ok(t.iter()
-        .map(|v| (median(v), v.iter().copied().fold(f64::INFINITY, f64::min)))
+        .zip(&rebuilt)
+        .map(|(v, r)| Timing {
+            median: median(v),
+            fastest: v.iter().copied().fold(f64::INFINITY, f64::min),
+            rebuild_fraction: *r as f64 / (steps * reps as u64) as f64,
+        })
         .collect())
 }
 
@@ -93,7 +112,10 @@ fn analyse_once(sc: &Scene) -> Result<f64, String> {
 }
 
 /// The packing inside four walls: the disks that cross the cell boundary
-/// are dropped and the boundary becomes four fixed planar walls.
+/// are dropped and the boundary becomes four fixed planar walls. For a
+/// moving sample (the gas) the velocities are kept; a jammed packing would
+/// unjam into the gaps the dropped disks leave, so only the gas is compared
+/// walled against periodic.
 fn walled(pk: &Packing, tiles: usize, params: StepParams) -> Result<Scene<'static>, String> {
     let (lx, ly) = (pk.side.0 * tiles as Real, pk.side.1 * tiles as Real);
     let mut keep = Vec::new();
@@ -106,7 +128,7 @@ fn walled(pk: &Packing, tiles: usize, params: StepParams) -> Result<Scene<'stati
                 );
                 let r = pk.r[k];
                 if x.x > r && x.x < lx - r && x.y > r && x.y < ly - r {
-                    keep.push((x, r));
+                    keep.push((x, r, pk.v[k]));
                 }
             }
         }
@@ -126,9 +148,12 @@ fn walled(pk: &Packing, tiles: usize, params: StepParams) -> Result<Scene<'stati
         sc.add_wall(Wall::new(p, n).map_err(err("wall"))?)
             .map_err(err("wall"))?;
     }
-    for (x, r) in keep {
-        sc.add_disk(&Disk::at_rest(x, r, pk.density))
-            .map_err(err("walled scene"))?;
+    for (x, r, v) in keep {
+        sc.add_disk(&Disk {
+            v,
+            ..Disk::at_rest(x, r, pk.density)
+        })
+        .map_err(err("walled scene"))?;
     }
     Ok(sc)
 }
@@ -145,11 +170,11 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
         gas.fraction(),
         t0.elapsed().as_secs_f64()
     ));
-    features(o, log, &dense)?;
+    features(o, log, &dense, &gas)?;
     scaling(o, log, &dense, &gas)
 }
 
-fn features(o: &Opts, log: &mut Log, pk: &Packing) -> Result<(), String> {
+fn features(o: &Opts, log: &mut Log, pk: &Packing, gas: &Packing) -> Result<(), String> {
     let tiles = 2;
     let (steps, reps) = if o.quick { (20, 3) } else { (150, 15) };
     let fr = samples::coulomb(0.5, 0.1);
@@ -181,13 +206,17 @@ fn features(o: &Opts, log: &mut Log, pk: &Packing) -> Result<(), String> {
         scenes.push((name.to_string(), pk.scene(*p, tiles, false)?));
     }
     scenes.push((
-        "frictional + contact damping, walled".into(),
-        walled(pk, tiles, samples::params(fr, 0.0))?,
+        "gas: frictional + contact damping (periodic)".into(),
+        gas.scene(samples::params(fr, 0.0), tiles, true)?,
+    ));
+    scenes.push((
+        "gas: frictional + contact damping (4 walls)".into(),
+        walled(gas, tiles, samples::params(fr, 0.0))?,
     ));
     // One dt for all: the default fraction of the frictional critical step.
     let dt = scenes[3].1.default_time_step();
     let timed = time_steps(&mut scenes, dt, steps, reps)?;
-    let per_step: Vec<f64> = timed.iter().map(|t| t.0).collect();
+    let per_step: Vec<f64> = timed.iter().map(|t| t.median).collect();
     let reference = &scenes[3].1;
     let mut ta = Vec::new();
     for _ in 0..if o.quick { 2 } else { 5 } {
@@ -202,10 +231,12 @@ fn features(o: &Opts, log: &mut Log, pk: &Packing) -> Result<(), String> {
         "particle_steps_per_s",
         "particle_steps_per_s_fastest_sample",
         "relative_cost",
+        "rebuild_fraction",
     ]);
     let base = per_step[0] / scenes[0].1.len() as f64;
     let mut bars: Vec<(String, f64)> = Vec::new();
-    for ((name, sc), &(s, fast)) in scenes.iter().zip(&timed) {
+    for ((name, sc), tm) in scenes.iter().zip(&timed) {
+        let (s, fast) = (tm.median, tm.fastest);
         let n = sc.len() as f64;
         let st = sc.last_stats();
         let z = 2.0 * (st.contacts as f64) / n + st.wall_contacts as f64 / n;
@@ -216,7 +247,8 @@ fn features(o: &Opts, log: &mut Log, pk: &Packing) -> Result<(), String> {
             s,
             n / s,
             n / fast,
-            (s / n) / base
+            (s / n) / base,
+            tm.rebuild_fraction
         ]);
         bars.push((name.clone(), n / s));
     }
@@ -224,7 +256,7 @@ fn features(o: &Opts, log: &mut Log, pk: &Packing) -> Result<(), String> {
     for every in [1000u64, 100, 10] {
         let s = per_step[3] + t_an / every as f64;
         let name = format!("frictional + contact damping + void cells every {every} steps");
-        let fast = timed[3].1 + t_an / every as f64;
+        let fast = timed[3].fastest + t_an / every as f64;
         t.push(row![
             name.clone(),
             reference.len(),
@@ -232,13 +264,14 @@ fn features(o: &Opts, log: &mut Log, pk: &Packing) -> Result<(), String> {
             s,
             n_ref / s,
             n_ref / fast,
-            (s / n_ref) / base
+            (s / n_ref) / base,
+            timed[3].rebuild_fraction
         ]);
         bars.push((name, n_ref / s));
     }
     t.write(&o.out, "feature_cost.csv")?;
     log.note(&format!(
-        "## feature costs: dense jammed packing, {} disks, dt = {:.3e}, medians of {reps} x {steps} steps",
+        "## feature costs: {} disks (dense jammed packing at rest; gas at packing fraction 0.80 where marked), dt = {:.3e}, medians of {reps} x {steps} steps",
         scenes[0].1.len(),
         dt
     ));
@@ -267,7 +300,7 @@ fn bar_chart(o: &Opts, bars: &[(String, f64)], n: usize) -> Result<(), String> {
     let nb = bars.len();
     let mut c = ChartBuilder::on(&root)
         .caption(
-            format!("What each feature costs: step throughput, dense packing of {n} disks"),
+            format!("What each feature costs: step throughput, {n} disks (dense jammed unless marked gas)"),
             ("sans-serif", 20),
         )
         .margin(14)
@@ -286,7 +319,7 @@ fn bar_chart(o: &Opts, bars: &[(String, f64)], n: usize) -> Result<(), String> {
         let y = (nb - 1 - k) as f64;
         let color = COLORS[if name.contains("void") {
             4
-        } else if name.contains("walled") {
+        } else if name.starts_with("gas") {
             3
         } else if name.starts_with("frictionless") {
             0
@@ -326,6 +359,7 @@ fn scaling(o: &Opts, log: &mut Log, dense: &Packing, gas: &Packing) -> Result<()
         "particle_steps_per_s",
         "contacts_per_disk",
         "listed_pairs_per_disk",
+        "rebuild_fraction",
         "bytes_per_disk_default_capacities",
         "bytes_per_disk_tight_capacities",
     ]);
@@ -344,7 +378,8 @@ fn scaling(o: &Opts, log: &mut Log, dense: &Packing, gas: &Packing) -> Result<()
             let dt = sc.default_time_step();
             let steps = ((2.0e6 / n as f64) as u64).clamp(3, 200);
             let mut one = vec![(name.to_string(), sc)];
-            let (s, fast) = time_steps(&mut one, dt, steps, reps)?[0];
+            let tm = time_steps(&mut one, dt, steps, reps)?[0];
+            let (s, fast) = (tm.median, tm.fastest);
             let sc = &one[0].1;
             let st = sc.last_stats();
             let listed = sc.pairs().0.len();
@@ -368,6 +403,7 @@ fn scaling(o: &Opts, log: &mut Log, dense: &Packing, gas: &Packing) -> Result<()
                 n as f64 / s,
                 2.0 * st.contacts as f64 / n as f64,
                 listed as f64 / n as f64,
+                tm.rebuild_fraction,
                 bytes,
                 tight_b,
             ]);

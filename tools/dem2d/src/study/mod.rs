@@ -256,6 +256,7 @@ impl Table {
     /// Appends a row (one field per column).
     pub fn push(&mut self, r: Vec<String>) {
         assert_eq!(r.len(), self.head.len(), "row width");
+        assert!(r.iter().all(|f| !f.contains(',')), "a field with a comma");
         self.rows.push(r);
     }
 

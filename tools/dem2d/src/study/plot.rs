@@ -136,6 +136,8 @@ pub struct Panel {
     pub notes: Vec<String>,
     /// Legend in the lower right instead of the upper right.
     pub legend_low: bool,
+    /// Legend on the left instead of the right.
+    pub legend_left: bool,
 }
 
 impl Panel {
@@ -150,6 +152,7 @@ impl Panel {
             hlines: Vec::new(),
             notes: Vec::new(),
             legend_low: false,
+            legend_left: false,
         }
     }
 }
@@ -161,8 +164,15 @@ pub fn num(v: f64) -> String {
         return "0".into();
     }
     if !(1e-3..1e5).contains(&a) {
-        let s = format!("{v:.0e}");
-        return s;
+        // Three significant digits, trailing zeros of the mantissa dropped.
+        let s = format!("{v:.2e}");
+        let (m, x) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            m
+        };
+        return format!("{m}e{x}");
     }
     let s = format!("{v:.3}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -343,10 +353,11 @@ fn draw_panel(area: &DrawingArea<SVGBackend, Shift>, p: &Panel) -> Result<(), St
     }
     if p.series.iter().any(|s| !s.name.is_empty()) {
         c.configure_series_labels()
-            .position(if p.legend_low {
-                SeriesLabelPosition::LowerRight
-            } else {
-                SeriesLabelPosition::UpperRight
+            .position(match (p.legend_low, p.legend_left) {
+                (true, false) => SeriesLabelPosition::LowerRight,
+                (true, true) => SeriesLabelPosition::LowerLeft,
+                (false, true) => SeriesLabelPosition::UpperLeft,
+                (false, false) => SeriesLabelPosition::UpperRight,
             })
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))

@@ -12,7 +12,9 @@
 //! `p0 / kn = 1e-4` the deviator peaks near 0.03 %). Each increment is
 //! applied over 20 steps and relaxed until the unbalanced-force ratio is
 //! below the tolerance and the lateral stress within 0.1 % of p0, for at
-//! most 20 000 steps (an increment that hits the cap is counted).
+//! most 20 000 steps (an increment that hits the cap is counted). The
+//! lateral servo's per-step gain and cap are scaled with `dt` (see
+//! [`servo`]).
 
 use super::plot::{figure, Axis, Marker, Panel, Series, COLORS};
 use super::samples::{self, Packing};
@@ -36,7 +38,8 @@ struct Setting {
 /// What one run produced.
 #[derive(Clone, Debug)]
 struct Curve {
-    /// `(vertical strain, q / p0, volumetric strain)`, from (0, 0, 0).
+    /// `(vertical strain, q / p0, volumetric strain)`, from the start
+    /// state's (0, q0, 0).
     pts: Vec<(Real, Real, Real)>,
     steps: u64,
     wall: f64,
@@ -48,6 +51,22 @@ const STRESS_TOLERANCE: Real = 1e-3;
 const MAX_RELAX: u64 = 20_000;
 const ZETA: Real = 0.1;
 
+/// The lateral servo at a time step of `dt_fraction` of the critical step.
+/// Its gain and its strain cap act per step, so a smaller step makes the
+/// protocol's default servo faster in time, and at `dt = 0.05` it then
+/// keeps the packing from settling. Below `dt = 0.1` both are scaled down
+/// with the step, so that the servo's rate per unit time is the default's
+/// at `dt = 0.1` (gain 0.3, 1e-6 per step); from 0.1 up the defaults are
+/// used as they are (a larger per-step gain does not settle either).
+fn servo(dt_fraction: Real) -> Servo {
+    let d = Servo::default();
+    let scale = (dt_fraction / 0.1).min(1.0);
+    Servo {
+        gain: d.gain * scale,
+        max_strain_per_step: d.max_strain_per_step * scale,
+    }
+}
+
 fn run_one(pk: &Packing, s: &Setting, final_strain: Real) -> Result<Curve, String> {
     let mut p = samples::params(samples::coulomb(0.5, ZETA), s.local);
     p.integrator = s.integ;
@@ -57,7 +76,7 @@ fn run_one(pk: &Packing, s: &Setting, final_strain: Real) -> Result<Curve, Strin
     let program = Biaxial {
         increment: s.increment,
         apply_steps: 20,
-        servo: Servo::default(),
+        servo: servo(s.dt_fraction),
         equilibrium: Equilibrium {
             unbalanced_ratio: s.tolerance,
             stress_tolerance: STRESS_TOLERANCE,
@@ -66,9 +85,11 @@ fn run_one(pk: &Packing, s: &Setting, final_strain: Real) -> Result<Curve, Strin
         },
     };
     let mut run = BiaxialRun::start(&sc, program).map_err(super::err("biaxial start"))?;
+    let s0 = sc.stress(false);
+    let q0 = (s0[(0, 0)] - s0[(1, 1)]) / run.p0;
     let total = (final_strain / s.increment).round() as u64;
     let mut c = Curve {
-        pts: vec![(0.0, 0.0, 0.0)],
+        pts: vec![(0.0, q0, 0.0)],
         steps: 0,
         wall: 0.0,
         unconverged: 0,
@@ -175,7 +196,7 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
     };
     let reference = Setting {
         dt_fraction: 0.05,
-        tolerance: if o.quick { 1e-4 } else { 3e-5 },
+        tolerance: if o.quick { 3e-4 } else { 3e-5 },
         increment: if o.quick { 5e-6 } else { 2.5e-6 },
         ..base
     };
@@ -423,10 +444,19 @@ fn charts(o: &Opts, rows: &[Row], reference: &Curve) -> Result<(), String> {
                 &sw.replace('_', " "),
                 COLORS[k % COLORS.len()],
                 sel.iter()
-                    .filter(|r| get(r).is_finite())
+                    .filter(|r| get(r).is_finite() && r.c.unconverged == 0)
                     .map(|r| (r.c.steps as f64, get(r).max(1e-4)))
                     .collect(),
                 Marker::Dot,
+            ));
+            p.series.push(Series::points(
+                "",
+                COLORS[k % COLORS.len()],
+                sel.iter()
+                    .filter(|r| get(r).is_finite() && r.c.unconverged > 0)
+                    .map(|r| (r.c.steps as f64, get(r).max(1e-4)))
+                    .collect(),
+                Marker::Ring,
             ));
             p.series.push(Series::points(
                 "",
@@ -455,14 +485,17 @@ fn charts(o: &Opts, rows: &[Row], reference: &Curve) -> Result<(), String> {
             marker: Marker::None,
         });
         p.series.push(Series::points(
-            "reference",
+            "reference (error 0, drawn at the axis)",
             plotters::style::RGBColor(0, 0, 0),
             vec![(reference.steps as f64, 1e-4)],
-            Marker::Ring,
+            Marker::Dot,
         ));
         p.hlines.push((0.01, "1 %".into()));
         p.notes.push("crosses (top): unstable runs".into());
-        p.legend_low = false;
+        p.notes
+            .push("rings: some increments hit the 20 000-step relaxation cap".into());
+        p.legend_low = true;
+        p.legend_left = true;
         panels.push(p);
     }
     figure(

@@ -192,8 +192,9 @@ pub fn dense(n: usize, seed: u64, p_over_kn: Real, tolerance: Real) -> Result<Pa
 
 /// A dilute gas of `n` polydisperse disks at packing fraction `phi`:
 /// placed loose, compressed isotropically with local damping (the step
-/// bench's recipe), then given random velocities of rms `~0.4` per
-/// component pair (uniform in [-1/2, 1/2]), zero total momentum.
+/// bench's recipe), then given random velocities (uniform in
+/// [-1/2, 1/2]^2, zero mean) and left to collide elastically for 0.5 time
+/// units.
 pub fn gas(n: usize, seed: u64, phi: Real) -> Result<Packing, String> {
     let mut sf = SceneFile::default();
     sf.particles.count = n;
@@ -219,9 +220,26 @@ pub fn gas(n: usize, seed: u64, phi: Real) -> Result<Packing, String> {
     scene
         .set_velocity_gradient(Mat2::zeros())
         .map_err(err("compression"))?;
-    let mut pk = Packing::capture(&scene, sf.particles.density);
-    randomise(&mut pk.v, seed ^ 0xa5a5);
-    Ok(pk)
+    // Random velocities, then 0.5 time units of elastic frictionless
+    // collisions so the contacts left by the compression open and the
+    // sample is a gas (about 0.5 contacts per disk).
+    let mut p = *scene.params();
+    p.damping.local = 0.0;
+    p.model = frictionless(0.0);
+    scene.set_params(p).map_err(err("parameters"))?;
+    let mut v = vec![Vec2::zeros(); n];
+    randomise(&mut v, seed ^ 0xa5a5);
+    let ids: Vec<u32> = scene.ids().to_vec();
+    for (k, id) in ids.iter().enumerate() {
+        scene
+            .set_motion(k, v[*id as usize], 0.0)
+            .map_err(err("gas velocities"))?;
+    }
+    let steps = (0.5 / dt).ceil() as u64;
+    for _ in 0..steps {
+        scene.step(dt).map_err(err("gas"))?;
+    }
+    Ok(Packing::capture(&scene, sf.particles.density))
 }
 
 /// Random velocities uniform in `[-1/2, 1/2]^2` with zero mean.
