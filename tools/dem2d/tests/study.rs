@@ -13,13 +13,14 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 /// Columns that hold names rather than numbers.
-const TEXT: [&str; 6] = [
+const TEXT: [&str; 7] = [
     "integrator",
     "status",
     "system",
     "sweep",
     "setting",
     "feature",
+    "scene",
 ];
 
 /// Parses a CSV: every row as wide as the header, every non-text field a
