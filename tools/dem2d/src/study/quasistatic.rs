@@ -515,7 +515,7 @@ fn charts(o: &Opts, rows: &[Row], reference: &Curve) -> Result<(), String> {
     for sw in ["reference", "tolerance", "increment", "local_damping"] {
         let mut sel: Vec<&Row> = rows
             .iter()
-            .filter(|r| r.sweep == sw && r.c.failed.is_none())
+            .filter(|r| r.sweep == sw && r.c.failed.is_none() && r.c.unconverged == 0)
             .collect();
         sel.sort_by(|a, b| a.rms.total_cmp(&b.rms));
         if let Some(r) = sel.last() {
@@ -524,7 +524,7 @@ fn charts(o: &Opts, rows: &[Row], reference: &Curve) -> Result<(), String> {
     }
     if let Some(r) = rows
         .iter()
-        .filter(|r| r.sweep.starts_with("dt_") && r.c.failed.is_none())
+        .filter(|r| r.sweep.starts_with("dt_") && r.c.failed.is_none() && r.c.unconverged == 0)
         .max_by(|a, b| a.s.dt_fraction.total_cmp(&b.s.dt_fraction))
     {
         show.push(r);
@@ -533,7 +533,7 @@ fn charts(o: &Opts, rows: &[Row], reference: &Curve) -> Result<(), String> {
         let name = if r.sweep == "reference" {
             "reference".to_string()
         } else {
-            format!("{} (worst of its sweep)", label(&r.sweep, &r.s))
+            format!("{} (worst settled run of its sweep)", label(&r.sweep, &r.s))
         };
         let color = if k == 0 {
             plotters::style::RGBColor(0, 0, 0)
@@ -551,7 +551,7 @@ fn charts(o: &Opts, rows: &[Row], reference: &Curve) -> Result<(), String> {
     p.legend_low = true;
     figure(
         &o.out.join("quasistatic_curves.svg"),
-        "Quasi-static curves: the reference and the worst of each sweep",
+        "Quasi-static curves: the reference and the worst settled run of each sweep",
         &[p],
         1,
         900,
