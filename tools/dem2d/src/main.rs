@@ -3,6 +3,7 @@
 //! ```text
 //! dem2d run [SCENE.toml] [--quick] [--out DIR] [--force] [--quiet]
 //! dem2d scene [--quick]        print the default scene file
+//! dem2d study speed-accuracy [--out DIR] [--quick]
 //! ```
 
 mod charts;
@@ -13,6 +14,7 @@ mod host;
 mod output;
 mod scene_file;
 mod snapshot;
+mod study;
 
 use experiment::{Observer, Outcome};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -40,7 +42,9 @@ const USAGE: &str = "usage:
       Void cells of a LAMMPS or LIGGGHTS dump (columns id, x y or xs ys,
       radius or diameter; vx vy omegaz optional): contacts from overlaps,
       motion from the first to the last frame (or DUMP to DUMP2), or the
-      velocities of a single frame. Writes the snapshot tables, maps and VTK.";
+      velocities of a single frame. Writes the snapshot tables, maps and VTK.
+  dem2d study speed-accuracy [--out DIR] [--quick] [--quiet]
+      The speed-against-accuracy study (CSV and SVG into docs/charts).";
 
 struct Bar {
     bar: Option<ProgressBar>,
@@ -108,6 +112,9 @@ fn main() -> ExitCode {
 fn real_main(args: &[String]) -> Result<(), String> {
     let mut it = args.iter();
     let cmd = it.next().map(String::as_str).unwrap_or("--help");
+    if cmd == "study" {
+        return study::main(&args[1..]);
+    }
     let (mut quick, mut force, mut quiet) = (false, false, false);
     let mut out: Option<PathBuf> = None;
     let mut beta: Option<f64> = None;
