@@ -13,7 +13,7 @@ use crate::arena::Arena;
 use crate::geom::{cross, shift_vec, Real, Shift, Vec2};
 use crate::status::{Result, Status};
 
-/// Arrays of the faces.
+/// Arrays of the faces (part of the finished graph).
 pub(crate) struct FaceWork<'a> {
     halfedge_face: &'a mut [u32],
     face_offsets: &'a mut [u32],
@@ -24,16 +24,19 @@ pub(crate) struct FaceWork<'a> {
 }
 
 impl<'a> FaceWork<'a> {
+    /// None relies on zeros: `halfedge_face` is filled with `NONE` over
+    /// the half-edges, and the face arrays are written up to the faces and
+    /// entries traced, which is all the graph exposes.
     pub fn carve(a: &mut Arena<'a>, n_c: usize) -> Result<Self> {
         let two_c = n_c.checked_mul(2).ok_or(Status::CapacityExceeded)?;
         let cap = face_capacity(n_c);
         Ok(FaceWork {
-            halfedge_face: a.take(two_c)?,
-            face_offsets: a.take(cap + 1)?,
-            face_halfedges: a.take(two_c)?,
-            face_nodes: a.take(two_c)?,
-            face_shifts: a.take(two_c)?,
-            face_area: a.take(cap)?,
+            halfedge_face: a.take_unzeroed(two_c)?,
+            face_offsets: a.take_unzeroed(cap + 1)?,
+            face_halfedges: a.take_unzeroed(two_c)?,
+            face_nodes: a.take_unzeroed(two_c)?,
+            face_shifts: a.take_unzeroed(two_c)?,
+            face_area: a.take_unzeroed(cap)?,
         })
     }
 }
@@ -75,7 +78,7 @@ const AREA_SUM_RTOL: Real = 1e-9;
 /// Traces the faces and checks them; returns the finished graph.
 pub(crate) fn trace<'a>(
     asm: &Assembly<'a>,
-    he: HalfEdges<'a>,
+    he: HalfEdges<'a, '_>,
     w: FaceWork<'a>,
     mut report: GraphReport,
 ) -> Result<ParticleGraph<'a>> {

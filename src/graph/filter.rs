@@ -7,7 +7,8 @@ use crate::arena::Arena;
 use crate::geom::{finite2, Real, Shift};
 use crate::status::{Result, Status};
 
-/// Scratch and output arrays of the filter.
+/// Scratch arrays of the filter (dead once the kept network is known, so
+/// they share memory with the half-edge arrays).
 pub(crate) struct FilterWork<'a> {
     /// Contact indices bucketed by canonical key (duplicate check).
     pub order: &'a mut [u32],
@@ -21,26 +22,41 @@ pub(crate) struct FilterWork<'a> {
     stack: &'a mut [u32],
     comp: &'a mut [u32],
     image: &'a mut [Shift],
+}
+
+impl<'a> FilterWork<'a> {
+    /// Only `deg` and `removed` rely on zeros; every other array is written
+    /// in full (or over the part that is read) before it is read.
+    pub fn carve(a: &mut Arena<'a>, n_p: usize, n_c: usize) -> Result<Self> {
+        let two_c = n_c.checked_mul(2).ok_or(Status::CapacityExceeded)?;
+        Ok(FilterWork {
+            order: a.take_unzeroed(n_c)?,
+            bearing: a.take_unzeroed(n_c)?,
+            adj_off: a.take_unzeroed(n_p + 1)?,
+            adj: a.take_unzeroed(two_c)?,
+            deg: a.take(n_p)?,
+            edge_alive: a.take_unzeroed(n_c)?,
+            removed: a.take(n_p)?,
+            stack: a.take_unzeroed(n_p)?,
+            comp: a.take_unzeroed(n_p)?,
+            image: a.take_unzeroed(n_p)?,
+        })
+    }
+}
+
+/// The filter's results, part of the finished graph.
+pub(crate) struct KeptWork<'a> {
     kept_edges: &'a mut [u32],
     node_kept: &'a mut [u8],
 }
 
-impl<'a> FilterWork<'a> {
+impl<'a> KeptWork<'a> {
+    /// Both written before they are read (`kept_edges` over the part that
+    /// is kept).
     pub fn carve(a: &mut Arena<'a>, n_p: usize, n_c: usize) -> Result<Self> {
-        let two_c = n_c.checked_mul(2).ok_or(Status::CapacityExceeded)?;
-        Ok(FilterWork {
-            order: a.take(n_c)?,
-            bearing: a.take(n_c)?,
-            adj_off: a.take(n_p + 1)?,
-            adj: a.take(two_c)?,
-            deg: a.take(n_p)?,
-            edge_alive: a.take(n_c)?,
-            removed: a.take(n_p)?,
-            stack: a.take(n_p)?,
-            comp: a.take(n_p)?,
-            image: a.take(n_p)?,
-            kept_edges: a.take(n_c)?,
-            node_kept: a.take(n_p)?,
+        Ok(KeptWork {
+            kept_edges: a.take_unzeroed(n_c)?,
+            node_kept: a.take_unzeroed(n_p)?,
         })
     }
 }
@@ -180,7 +196,8 @@ fn duplicates(asm: &Assembly, order: &mut [u32], offsets: &mut [u32]) -> Result<
 pub(crate) fn filter<'a>(
     asm: &Assembly,
     threshold: Real,
-    w: FilterWork<'a>,
+    w: FilterWork<'_>,
+    out: KeptWork<'a>,
     report: &mut GraphReport,
 ) -> Result<Kept<'a>> {
     let n_p = asm.positions.len();
@@ -324,7 +341,7 @@ pub(crate) fn filter<'a>(
         if w.comp[i] != best.0 {
             continue;
         }
-        w.kept_edges[n_k] = bearing[e];
+        out.kept_edges[n_k] = bearing[e];
         n_k += 1;
         let (si, sj) = (w.image[i], w.image[j]);
         let cyc = [
@@ -343,10 +360,10 @@ pub(crate) fn filter<'a>(
         return Err(Status::EmptyGraph);
     }
     for v in 0..n_p {
-        w.node_kept[v] = (w.removed[v] == 0 && w.comp[v] == best.0) as u8;
+        out.node_kept[v] = (w.removed[v] == 0 && w.comp[v] == best.0) as u8;
     }
     Ok(Kept {
-        edge_contact: &mut w.kept_edges[..n_k],
-        node_kept: w.node_kept,
+        edge_contact: &mut out.kept_edges[..n_k],
+        node_kept: out.node_kept,
     })
 }

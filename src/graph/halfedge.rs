@@ -9,7 +9,8 @@ use crate::arena::Arena;
 use crate::geom::{shift_vec, Mat2, Real, Vec2};
 use crate::status::{Result, Status};
 
-/// Arrays of the rotation system.
+/// Arrays of the rotation system (scratch: dead once the faces are
+/// traced).
 pub(crate) struct HalfEdgeWork<'a> {
     rot_off: &'a mut [u32],
     cursor: &'a mut [u32],
@@ -19,28 +20,32 @@ pub(crate) struct HalfEdgeWork<'a> {
 }
 
 impl<'a> HalfEdgeWork<'a> {
+    /// Only `rot_off` relies on zeros (it counts); `cursor` is set for
+    /// every node and `rot`, `slot` and `angle` for every half-edge before
+    /// they are read.
     pub fn carve(a: &mut Arena<'a>, n_p: usize, n_c: usize) -> Result<Self> {
         let two_c = n_c.checked_mul(2).ok_or(Status::CapacityExceeded)?;
         Ok(HalfEdgeWork {
             rot_off: a.take(n_p + 1)?,
-            cursor: a.take(n_p)?,
-            rot: a.take(two_c)?,
-            slot: a.take(two_c)?,
-            angle: a.take(two_c)?,
+            cursor: a.take_unzeroed(n_p)?,
+            rot: a.take_unzeroed(two_c)?,
+            slot: a.take_unzeroed(two_c)?,
+            angle: a.take_unzeroed(two_c)?,
         })
     }
 }
 
-/// The kept graph as a rotation system.
-pub(crate) struct HalfEdges<'a> {
+/// The kept graph as a rotation system: the kept network (`'a`, part of
+/// the finished graph) and the rotations (`'s`, scratch).
+pub(crate) struct HalfEdges<'a, 's> {
     pub edge_contact: &'a [u32],
     pub node_kept: &'a [u8],
     /// Half-edges leaving node `v`: `rot[rot_off[v]..rot_off[v + 1]]`,
     /// counter-clockwise by angle.
-    rot_off: &'a [u32],
-    rot: &'a [u32],
+    rot_off: &'s [u32],
+    rot: &'s [u32],
     /// Position of each half-edge in its origin's rotation.
-    slot: &'a [u32],
+    slot: &'s [u32],
 }
 
 /// Branch vector of half-edge `he`: `x_head + h n - x_origin`.
@@ -50,7 +55,7 @@ fn branch(asm: &Assembly, h: &Mat2, edges: &[u32], he: u32) -> Vec2 {
     asm.positions[t] - asm.positions[o] + shift_vec(h, n)
 }
 
-impl HalfEdges<'_> {
+impl HalfEdges<'_, '_> {
     /// Number of half-edges.
     #[inline]
     pub fn len(&self) -> usize {
@@ -113,11 +118,11 @@ fn sort_by_angle(r: &mut [u32], angle: &[Real]) {
 }
 
 /// Builds the rotation system of the kept graph.
-pub(crate) fn build<'a>(
+pub(crate) fn build<'a, 's>(
     asm: &Assembly,
     kept: Kept<'a>,
-    w: HalfEdgeWork<'a>,
-) -> Result<HalfEdges<'a>> {
+    w: HalfEdgeWork<'s>,
+) -> Result<HalfEdges<'a, 's>> {
     let n_p = asm.positions.len();
     let edges: &'a [u32] = kept.edge_contact;
     let n_he = 2 * edges.len();

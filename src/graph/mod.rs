@@ -200,21 +200,44 @@ pub(crate) fn ends(asm: &Assembly, edges: &[u32], he: u32) -> (usize, usize, Shi
     }
 }
 
-/// Every workspace array of the graph, carved from one arena.
-pub(crate) struct GraphWork<'a> {
-    pub filter: filter::FilterWork<'a>,
-    pub halfedges: halfedge::HalfEdgeWork<'a>,
-    pub faces: faces::FaceWork<'a>,
+/// The arrays of the finished graph (the filter's kept network and the
+/// faces), which outlive the build.
+pub(crate) struct GraphOut<'a> {
+    kept: filter::KeptWork<'a>,
+    faces: faces::FaceWork<'a>,
 }
 
-impl<'a> GraphWork<'a> {
+impl<'a> GraphOut<'a> {
     /// Carves the arrays for `n_p` particles and `n_c` contacts (the same
     /// code computes the size on a counting arena).
     pub fn carve(arena: &mut Arena<'a>, n_p: usize, n_c: usize) -> Result<Self> {
-        Ok(GraphWork {
-            filter: filter::FilterWork::carve(arena, n_p, n_c)?,
-            halfedges: halfedge::HalfEdgeWork::carve(arena, n_p, n_c)?,
+        Ok(GraphOut {
+            kept: filter::KeptWork::carve(arena, n_p, n_c)?,
             faces: faces::FaceWork::carve(arena, n_c)?,
+        })
+    }
+}
+
+/// Bytes of the scratch region of [`build_in`]: the filter's arrays, and
+/// then, in the same memory, the rotation system's (the filter's are dead
+/// by then).
+pub(crate) fn scratch_size(n_p: usize, n_c: usize) -> Result<usize> {
+    let filter = Arena::measure(|a| filter::FilterWork::carve(a, n_p, n_c))?;
+    let rotation = Arena::measure(|a| halfedge::HalfEdgeWork::carve(a, n_p, n_c))?;
+    Ok(filter.max(rotation))
+}
+
+/// The workspace of [`build`]: the graph's arrays and the scratch region.
+struct GraphWork<'a> {
+    out: GraphOut<'a>,
+    scratch: &'a mut [u8],
+}
+
+impl<'a> GraphWork<'a> {
+    fn carve(arena: &mut Arena<'a>, n_p: usize, n_c: usize) -> Result<Self> {
+        Ok(GraphWork {
+            out: GraphOut::carve(arena, n_p, n_c)?,
+            scratch: arena.take_unzeroed(scratch_size(n_p, n_c)?)?,
         })
     }
 }
@@ -256,26 +279,33 @@ pub fn build<'a>(
     let n_c = assembly.pairs.len();
     let mut arena = Arena::new(workspace)?;
     let work = GraphWork::carve(&mut arena, n_p, n_c)?;
-    build_in(assembly, force_threshold, work)
+    build_in(assembly, force_threshold, work.out, work.scratch)
 }
 
-/// [`build`] on already carved arrays.
+/// [`build`] on already carved arrays: `out` receives the graph, `scratch`
+/// (at least [`scratch_size`] bytes, 8-byte aligned, any contents) holds
+/// the filter's arrays and then the rotation system, and is free again on
+/// return.
 pub(crate) fn build_in<'a>(
     assembly: &Assembly<'a>,
     force_threshold: Real,
-    work: GraphWork<'a>,
+    out: GraphOut<'a>,
+    scratch: &mut [u8],
 ) -> Result<ParticleGraph<'a>> {
-    filter::validate(
-        assembly,
-        force_threshold,
-        work.filter.order,
-        work.filter.adj_off,
-    )?;
+    let n_p = assembly.positions.len();
+    let n_c = assembly.pairs.len();
     let mut report = GraphReport {
-        contacts_in: assembly.pairs.len() as u32,
+        contacts_in: n_c as u32,
         ..GraphReport::default()
     };
-    let kept = filter::filter(assembly, force_threshold, work.filter, &mut report)?;
-    let he = halfedge::build(assembly, kept, work.halfedges)?;
-    faces::trace(assembly, he, work.faces, report)
+    let kept = {
+        let mut arena = Arena::new(&mut *scratch)?;
+        let work = filter::FilterWork::carve(&mut arena, n_p, n_c)?;
+        filter::validate(assembly, force_threshold, work.order, work.adj_off)?;
+        filter::filter(assembly, force_threshold, work, out.kept, &mut report)?
+    };
+    let mut arena = Arena::new(scratch)?;
+    let work = halfedge::HalfEdgeWork::carve(&mut arena, n_p, n_c)?;
+    let he = halfedge::build(assembly, kept, work)?;
+    faces::trace(assembly, he, out.faces, report)
 }

@@ -119,18 +119,20 @@ pub(crate) struct ClusterWork<'a> {
     cell_cluster: &'a mut [u32],
     clusters: &'a mut [Cluster],
     particles: &'a mut [u32],
-    stamp: &'a mut [u32],
 }
 
 impl<'a> ClusterWork<'a> {
+    /// None relies on zeros: each array is written (over the cells, the
+    /// clusters found or the kept particles) before it is read.
     pub fn carve(a: &mut Arena<'a>, n_p: usize, cap: usize) -> Result<Self> {
         Ok(ClusterWork {
-            order: a.take(cap)?,
-            parent: a.take(cap)?,
-            cell_cluster: a.take(cap)?,
-            clusters: a.take(cap)?,
-            particles: a.take(n_p)?,
-            stamp: a.take(n_p)?,
+            order: a.take_unzeroed(cap)?,
+            // One more than the cells: the group starts of up to `cap`
+            // clusters.
+            parent: a.take_unzeroed(cap + 1)?,
+            cell_cluster: a.take_unzeroed(cap)?,
+            clusters: a.take_unzeroed(cap)?,
+            particles: a.take_unzeroed(n_p)?,
         })
     }
 }
@@ -210,6 +212,7 @@ pub(crate) fn structures<'a>(
     cells: CellFields,
     opts: &StructureOptions,
     w: ClusterWork<'a>,
+    stamp: &mut [u32],
 ) -> Structures<'a> {
     let nf = g.cells();
     let spin = |f: usize| 0.5 * (cells.gradient[f][(1, 0)] - cells.gradient[f][(0, 1)]);
@@ -340,17 +343,29 @@ pub(crate) fn structures<'a>(
     stats.uniform_clusters = clusters.iter().filter(|c| c.spin_sign != 0).count() as u32;
 
     // Spin sign of the distinct corner particles of each uniform cluster:
-    // cells grouped by cluster (`order` reused), `stamp` = cluster + 1.
-    let mut n_r = 0usize;
-    for (f, &c) in cc.iter().enumerate() {
+    // cells grouped by cluster, in cell order within each (`order` reused),
+    // `stamp` = cluster + 1.
+    // A counting sort by cluster, stable in the cell index; `parent`, free
+    // after the numbering, holds the running start of each group.
+    let start = &mut w.parent[..n_cl + 1];
+    start.fill(0);
+    for &c in cc.iter() {
         if c != NONE {
-            order[n_r] = f as u32;
-            n_r += 1;
+            start[c as usize + 1] += 1;
         }
     }
-    let grouped = &mut order[..n_r];
-    grouped.sort_unstable_by_key(|f| (cc[*f as usize], *f));
-    let stamp = &mut *w.stamp;
+    for k in 1..start.len() {
+        start[k] += start[k - 1];
+    }
+    let n_r = start[n_cl] as usize;
+    for (f, &c) in cc.iter().enumerate() {
+        if c != NONE {
+            let s = &mut start[c as usize];
+            order[*s as usize] = f as u32;
+            *s += 1;
+        }
+    }
+    let grouped = &order[..n_r];
     stamp.fill(0);
     let (mut seen, mut matched) = (0u32, 0u32);
     for &f in grouped.iter() {

@@ -41,7 +41,7 @@ pub use slip::{deformation_ratio, slip_filter, slip_pattern, SlipSense};
 
 use crate::arena::Arena;
 use crate::geom::{finite2, skew, sym, Mat2, Real, Vec2};
-use crate::graph::{self, Assembly, GraphWork, ParticleGraph};
+use crate::graph::{self, Assembly, GraphOut, ParticleGraph};
 use crate::status::{Result, Status};
 
 /// The motion to analyse, one entry per particle of the [`Assembly`].
@@ -178,9 +178,27 @@ impl VoidCells<'_> {
     }
 }
 
-/// Every workspace array of the analysis.
+/// The workspace of the analysis: the graph's arrays, then one region that
+/// holds the graph build's scratch (the filter's arrays, then the rotation
+/// system) and, once the graph is traced, the cell arrays.
 struct Work<'a> {
-    graph: GraphWork<'a>,
+    graph: GraphOut<'a>,
+    region: &'a mut [u8],
+}
+
+impl<'a> Work<'a> {
+    fn carve(a: &mut Arena<'a>, n_p: usize, n_c: usize) -> Result<Self> {
+        let cells = Arena::measure(|a| CellWork::carve(a, n_p, n_c))?;
+        let region = graph::scratch_size(n_p, n_c)?.max(cells);
+        Ok(Work {
+            graph: GraphOut::carve(a, n_p, n_c)?,
+            region: a.take_unzeroed(region)?,
+        })
+    }
+}
+
+/// The cell arrays, carved from the region once the graph is built.
+struct CellWork<'a> {
     centroid: &'a mut [Vec2],
     inertia: &'a mut [Mat2],
     valence: &'a mut [u32],
@@ -189,24 +207,27 @@ struct Work<'a> {
     d_norm: &'a mut [Real],
     corner_spin: &'a mut [Real],
     void_vectors: &'a mut [Vec2],
+    /// Per-particle marks of the kinematics and then of the structures.
     stamp: &'a mut [u32],
     clusters: clusters::ClusterWork<'a>,
 }
 
-impl<'a> Work<'a> {
+impl<'a> CellWork<'a> {
+    /// Every per-cell and per-entry array is written for each cell and
+    /// entry of the graph before it is read; only `stamp` relies on zeros
+    /// (the kinematics expects it zeroed; the structures refill it).
     fn carve(a: &mut Arena<'a>, n_p: usize, n_c: usize) -> Result<Self> {
         let cap = graph::face_capacity(n_c);
         let two_c = n_c.checked_mul(2).ok_or(Status::CapacityExceeded)?;
-        Ok(Work {
-            graph: GraphWork::carve(a, n_p, n_c)?,
-            centroid: a.take(cap)?,
-            inertia: a.take(cap)?,
-            valence: a.take(cap)?,
-            gradient: a.take(cap)?,
-            contact_gradient: a.take(cap)?,
-            d_norm: a.take(cap)?,
-            corner_spin: a.take(cap)?,
-            void_vectors: a.take(two_c)?,
+        Ok(CellWork {
+            centroid: a.take_unzeroed(cap)?,
+            inertia: a.take_unzeroed(cap)?,
+            valence: a.take_unzeroed(cap)?,
+            gradient: a.take_unzeroed(cap)?,
+            contact_gradient: a.take_unzeroed(cap)?,
+            d_norm: a.take_unzeroed(cap)?,
+            corner_spin: a.take_unzeroed(cap)?,
+            void_vectors: a.take_unzeroed(two_c)?,
             stamp: a.take(n_p)?,
             clusters: clusters::ClusterWork::carve(a, n_p, cap)?,
         })
@@ -250,9 +271,16 @@ pub fn analyse<'a>(
         return Err(Status::NonFiniteInput);
     }
     options.structures.validate()?;
+    let n_c = assembly.pairs.len();
     let mut arena = Arena::new(workspace)?;
-    let w = Work::carve(&mut arena, n_p, assembly.pairs.len())?;
-    let g = graph::build_in(assembly, options.force_threshold, w.graph)?;
+    let work = Work::carve(&mut arena, n_p, n_c)?;
+    let g = graph::build_in(
+        assembly,
+        options.force_threshold,
+        work.graph,
+        &mut *work.region,
+    )?;
+    let w = CellWork::carve(&mut Arena::new(work.region)?, n_p, n_c)?;
     let nf = g.cells();
     let n_entries = g.face_nodes.len();
     let void_vectors = &mut w.void_vectors[..n_entries];
@@ -290,6 +318,7 @@ pub fn analyse<'a>(
         },
         &options.structures,
         w.clusters,
+        w.stamp,
     );
     Ok(VoidCells {
         graph: g,
