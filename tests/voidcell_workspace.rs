@@ -111,16 +111,16 @@ fn periodic() -> (Scene, Vec<Vec2>, Vec<Real>, Mat2) {
 fn open() -> (Scene, Vec<Vec2>, Vec<Real>, Mat2) {
     let mut s = perturbed(22, 18, 0.12, 0.15, 5);
     let keep: Vec<bool> = s.shifts.iter().map(|n| *n == [0, 0]).collect();
-    let pick = |v: &Vec<_>| {
+    fn pick<T: Copy>(v: &[T], keep: &[bool]) -> Vec<T> {
         v.iter()
-            .zip(&keep)
+            .zip(keep)
             .filter(|(_, k)| **k)
             .map(|(x, _)| *x)
             .collect()
-    };
-    s.pairs = pick(&s.pairs);
-    s.forces = pick(&s.forces);
-    s.shifts = pick(&s.shifts);
+    }
+    s.pairs = pick(&s.pairs, &keep);
+    s.forces = pick(&s.forces, &keep);
+    s.shifts = pick(&s.shifts, &keep);
     s.domain = Domain::Open;
     let mut rng = Rng(13);
     let l = Mat2::new(2e-3, -1e-3, 5e-4, -1e-3);
