@@ -202,5 +202,5 @@ fn results_match_the_recorded_digests() {
     assert_eq!(d_o, OPEN_DIGEST, "open");
 }
 
-const PERIODIC_DIGEST: u64 = 0;
-const OPEN_DIGEST: u64 = 0;
+const PERIODIC_DIGEST: u64 = 0xe079_7e52_0731_f383;
+const OPEN_DIGEST: u64 = 0xa531_ba05_d7db_aaa0;
