@@ -343,11 +343,7 @@ fn temperature(sc: &Scene) -> Real {
 /// temp/rescale N t t 0.0 1.0`: window 0, fraction 1; spins untouched).
 fn rescale(sc: &mut Scene, t: Real) {
     let f = (t / temperature(sc)).sqrt();
-    for k in 0..sc.len() {
-        let v = sc.velocities()[k] * f;
-        let w = sc.spins()[k];
-        sc.set_motion(k, v, w).unwrap();
-    }
+    sc.scale_velocities(f).unwrap();
 }
 
 // ---------------------------------------------------------------- scenes

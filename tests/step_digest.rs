@@ -121,10 +121,14 @@ fn frictional_compression_and_shear() {
         rebuilds += sc.step(dt).unwrap().rebuilt as usize;
     }
     assert!(rebuilds > 20 && sc.last_stats().contacts > 200);
+    // Re-recorded when a new velocity gradient stopped re-evaluating the
+    // forces of the current state (docs/ARCHITECTURE.md): the switch from
+    // compression to shear now keeps the dashpot forces computed with the
+    // old gradient, as LAMMPS's fix deform does.
     check(
         "frictional_compression_and_shear",
         &sc,
-        0x4f83_87a2_a9ae_5531,
+        0xf55b_73e8_005c_eb63,
     );
 }
 

@@ -10,3 +10,25 @@ impl Scene<'_> {
         &self.s.stat.inv_inertia[..self.n]
     }
 }
+
+impl Scene<'_> {
+    /// Multiplies every particle's velocity by `factor` (spins untouched), as
+    /// a thermostat's rescale does (LAMMPS `fix temp/rescale`). The forces
+    /// of the current state are kept: the rescale acts between steps like an
+    /// impulse, and the next force evaluation sees the new velocities.
+    ///
+    /// Errors: `NonFiniteInput` for a non-finite factor, `InvalidArgument`
+    /// for a negative one; nothing is changed then.
+    pub fn scale_velocities(&mut self, factor: Real) -> crate::status::Result<()> {
+        if !factor.is_finite() {
+            return Err(crate::status::Status::NonFiniteInput);
+        }
+        if factor < 0.0 {
+            return Err(crate::status::Status::InvalidArgument);
+        }
+        for v in &mut self.s.cur.v[..self.n] {
+            *v *= factor;
+        }
+        Ok(())
+    }
+}
