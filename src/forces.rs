@@ -348,10 +348,15 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
             if i != ci {
                 if ci != usize::MAX {
                     force[ci] = Vec2::new(fxi, fyi);
-                    torque[ci] = ti;
+                    if L::TANGENTIAL {
+                        torque[ci] = ti;
+                    }
                 }
                 ci = i;
-                (fxi, fyi, ti) = (force[i].x, force[i].y, torque[i]);
+                (fxi, fyi) = (force[i].x, force[i].y);
+                if L::TANGENTIAL {
+                    ti = torque[i];
+                }
             }
             // t = perp(n) = (-ny, nx).
             let (vi, vj) = (v[i], v[j]);
@@ -391,18 +396,28 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
             // f_j = fn n + ft t.
             let fx = nx * c.normal + -ny * c.tangential;
             let fy = ny * c.normal + nx * c.tangential;
+            // Without a tangential force the torques are skipped: every
+            // term would be a zero, and the sums never hold a negative zero
+            // (they start at +0 and `x - x = +0`), so adding it changes no
+            // bit.
             fxi -= fx;
             fyi -= fy;
-            ti -= rho_i * c.tangential;
+            if L::TANGENTIAL {
+                ti -= rho_i * c.tangential;
+            }
             if j == ci {
                 // A disk touching its own periodic image.
                 fxi += fx;
                 fyi += fy;
-                ti -= rho_j * c.tangential;
+                if L::TANGENTIAL {
+                    ti -= rho_j * c.tangential;
+                }
             } else {
                 force[j].x += fx;
                 force[j].y += fy;
-                torque[j] -= rho_j * c.tangential;
+                if L::TANGENTIAL {
+                    torque[j] -= rho_j * c.tangential;
+                }
             }
             let m2 = c.normal * c.normal + c.tangential * c.tangential;
             if SCENE {
@@ -416,7 +431,9 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
     }
     if ci != usize::MAX {
         force[ci] = Vec2::new(fxi, fyi);
-        torque[ci] = ti;
+        if L::TANGENTIAL {
+            torque[ci] = ti;
+        }
     }
     Ok(st)
 }

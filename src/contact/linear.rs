@@ -45,6 +45,7 @@ pub struct Frictionless {
 
 impl ContactLaw for Frictionless {
     const HISTORY: usize = 0;
+    const TANGENTIAL: bool = false;
 
     #[inline(always)]
     fn force(&self, k: &ContactKinematics, _: &mut [Real]) -> ContactForce {

@@ -57,6 +57,10 @@ pub trait ContactLaw: Copy {
     /// when the force loop of the law is compiled).
     const HISTORY: usize;
 
+    /// False when the law never returns a tangential force (then the force
+    /// loop skips the torques, which stay zero). Default true.
+    const TANGENTIAL: bool = true;
+
     /// The force of a touching contact. `hist` holds the history from the
     /// previous step (zeros for a new contact) and is updated in place; its
     /// length is [`ContactLaw::HISTORY`].
