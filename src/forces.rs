@@ -318,16 +318,14 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
                     st.max_overlap_ratio = ratio;
                 }
             }
-            // One division for both components of the normal.
-            let inv_d = 1.0 / d;
             geo[nt] = Geometry {
                 p,
                 i,
                 j,
                 bx,
                 by,
-                nx: bx * inv_d,
-                ny: by * inv_d,
+                nx: bx / d,
+                ny: by / d,
                 delta,
                 rho_i: ri - 0.5 * delta,
                 rho_j: rj - 0.5 * delta,

@@ -128,7 +128,7 @@ fn frictional_compression_and_shear() {
     check(
         "frictional_compression_and_shear",
         &sc,
-        0x1106_8a4c_ee45_aef6,
+        0xf55b_73e8_005c_eb63,
     );
 }
 
@@ -148,7 +148,7 @@ fn frictionless_gas() {
     for _ in 0..3000 {
         sc.step(dt).unwrap();
     }
-    check("frictionless_gas", &sc, 0xdf1d_2af2_617a_d4ca);
+    check("frictionless_gas", &sc, 0x03e2_355c_9444_c254);
 }
 
 /// Each integrator with viscous damping on a spinning frictional gas.
@@ -160,9 +160,9 @@ fn integrators_with_viscous_damping() {
         "integrators_with_viscous_damping/forward-euler",
     ];
     let expect = [
-        0x08a3_4804_37a8_fcd9u64,
-        0x7d14_162a_f81c_3be9,
-        0xbbe6_e02b_a130_6091,
+        0x94d8_5b71_aaee_be0cu64,
+        0x7e93_d2b5_4e20_0fcf,
+        0x4d79_02d3_f248_7ade,
     ];
     for ((integ, name), e) in Integrator::ALL.iter().zip(names).zip(expect) {
         let mut sc = gas(200, 0.4, 0.5, 0.55, coulomb(1.0e4, 5.0e3, 0.3, 0.2), 21);
@@ -222,5 +222,5 @@ fn disks_between_walls() {
         sc.step(dt).unwrap();
     }
     assert!(sc.last_stats().wall_contacts > 5);
-    check("disks_between_walls", &sc, 0x27a5_de1c_69e7_c10f);
+    check("disks_between_walls", &sc, 0xd400_cc50_c57e_e644);
 }
