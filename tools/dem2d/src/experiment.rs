@@ -126,16 +126,8 @@ pub fn run(
     let (mut scene, d50) = prepare(sf)?;
     let dt_critical = scene.critical_time_step();
     let dt = sf.integration.dt_fraction * dt_critical;
-    let eq = Equilibrium {
-        unbalanced_ratio: sf.equilibrium.unbalanced_ratio,
-        stress_tolerance: sf.equilibrium.stress_tolerance,
-        min_steps: sf.equilibrium.min_steps,
-        max_steps: sf.equilibrium.max_steps,
-    };
-    let servo = Servo {
-        gain: sf.loading.servo_gain,
-        ..Servo::default()
-    };
+    let eq = equilibrium(sf);
+    let servo = lateral_servo(sf);
     let mut steps = 0u64;
 
     // 1. Compaction without local damping (it would hold up the
@@ -283,6 +275,25 @@ pub fn run(
         steps,
     };
     load(sf, loading, open, obs, ctl)
+}
+
+/// The equilibrium criterion of a scene file.
+fn equilibrium(sf: &SceneFile) -> Equilibrium {
+    let e = &sf.equilibrium;
+    Equilibrium {
+        unbalanced_ratio: e.unbalanced_ratio,
+        stress_tolerance: e.stress_tolerance,
+        min_steps: e.min_steps,
+        max_steps: e.max_steps,
+    }
+}
+
+/// The stress servo of a scene file (its gain, the default strain cap).
+fn lateral_servo(sf: &SceneFile) -> Servo {
+    Servo {
+        gain: sf.loading.servo_gain,
+        ..Servo::default()
+    }
 }
 
 /// The biaxial program of a scene file.
@@ -463,16 +474,8 @@ pub fn load(
 /// Rebuilds a [`Loading`] from a checkpoint of the scene file's run.
 pub fn resume(sf: &SceneFile, bytes: &[u8]) -> Result<Loading, String> {
     let (scene, _) = prepare(sf)?;
-    let servo = Servo {
-        gain: sf.loading.servo_gain,
-        ..Servo::default()
-    };
-    let eq = Equilibrium {
-        unbalanced_ratio: sf.equilibrium.unbalanced_ratio,
-        stress_tolerance: sf.equilibrium.stress_tolerance,
-        min_steps: sf.equilibrium.min_steps,
-        max_steps: sf.equilibrium.max_steps,
-    };
+    let servo = lateral_servo(sf);
+    let eq = equilibrium(sf);
     let program = biaxial_program(sf, servo, eq);
     crate::checkpoint::decode(bytes, scene, program)
 }
