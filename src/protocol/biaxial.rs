@@ -132,8 +132,7 @@ impl BiaxialRun {
     }
 
     fn lateral_rate(&self, scene: &Scene, dt: Real) -> (Real, Real) {
-        let s = scene.stress(false);
-        let (c1, _) = scene.affine_moduli();
+        let (s, (c1, _)) = scene.stress_and_moduli();
         let rate = self.program.servo.rate(s[(0, 0)], self.sigma11, c1, dt);
         (rate, (s[(0, 0)] - self.sigma11).abs() / self.p0)
     }

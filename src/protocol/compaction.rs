@@ -137,12 +137,12 @@ pub fn compact<F: FnMut(&Progress)>(
         }
         let (rate, error) = match c.target {
             CompactionTarget::Pressure(p0) => {
-                let p = pressure(scene);
+                let (s, (c1, c2)) = scene.stress_and_moduli();
+                let p = -0.5 * (s[(0, 0)] + s[(1, 1)]);
                 // The servo (proportional to the error near the target, at
                 // most `max_rate`), never faster than `max_rate (1 - p /
                 // p0)` while below the target: a fast compression's own
                 // dynamic pressure then limits its rate.
-                let (c1, c2) = scene.affine_moduli();
                 let servo = Servo {
                     max_strain_per_step: c.max_rate * dt,
                     ..c.servo

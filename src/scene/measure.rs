@@ -82,22 +82,8 @@ impl<'a> Scene<'a> {
     /// thickness`; tension positive (force / length^2). With `kinetic`, the
     /// term `-(1 / V) sum m v (x) v` of the fluctuating velocities is added.
     pub fn stress(&self, kinetic: bool) -> Mat2 {
-        let h = self.cell.h;
-        let vol = h.determinant() * self.params.thickness;
-        let mut s = Mat2::zeros();
-        let (pairs, shifts) = self.pairs();
-        let forces = self.pair_forces();
-        for ((pair, n), f) in pairs.iter().zip(shifts).zip(forces) {
-            if f[0] == 0.0 && f[1] == 0.0 {
-                continue;
-            }
-            let (i, j) = (pair[0] as usize, pair[1] as usize);
-            let b = self.s.cur.x[j] + shift_vec(&h, *n) - self.s.cur.x[i];
-            let d = sqrt(b.norm_squared());
-            let nrm = b / d;
-            let fj = nrm * f[0] + Vec2::new(-nrm.y, nrm.x) * f[1];
-            s -= crate::geom::outer(b, fj);
-        }
+        let vol = self.cell.h.determinant() * self.params.thickness;
+        let (mut s, _, _) = self.contact_pass(true, false);
         if kinetic {
             for k in 0..self.n {
                 let v = self.s.cur.v[k];

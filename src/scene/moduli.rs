@@ -1,7 +1,7 @@
 //! Stiffness estimates of the packing, for stress servos.
 
 use super::Scene;
-use crate::geom::{shift_vec, Real};
+use crate::geom::{outer, shift_vec, sqrt, Mat2, Real, Vec2};
 
 impl<'a> Scene<'a> {
     /// The affine (Voigt) estimate of the packing's moduli `C_1111` and
@@ -12,26 +12,52 @@ impl<'a> Scene<'a> {
     /// cell's deformation affinely, an upper bound of the true stiffness; a
     /// servo that divides by it never overshoots for a gain below 1.
     pub fn affine_moduli(&self) -> (Real, Real) {
+        let vol = self.cell.h.determinant() * self.params.thickness;
+        let (_, c1, c2) = self.contact_pass(false, true);
+        (c1 / vol, c2 / vol)
+    }
+
+    /// [`Scene::stress`] (without the kinetic part) and
+    /// [`Scene::affine_moduli`] from one pass over the contacts, for servos
+    /// that need both every step; the same numbers, bit for bit.
+    pub fn stress_and_moduli(&self) -> (Mat2, (Real, Real)) {
+        let vol = self.cell.h.determinant() * self.params.thickness;
+        let (s, c1, c2) = self.contact_pass(true, true);
+        (s / vol, (c1 / vol, c2 / vol))
+    }
+
+    /// One pass over the listed pairs: `-sum b (x) f_j` over the pairs with a
+    /// force (when `stress`) and the unnormalised affine moduli over those
+    /// with a normal force (when `moduli`). Volume division is the caller's.
+    pub(super) fn contact_pass(&self, stress: bool, moduli: bool) -> (Mat2, Real, Real) {
         let h = self.cell.h;
-        let vol = h.determinant() * self.params.thickness;
         let (kn, kt) = self.params.model.stiffness();
         let (pairs, shifts) = self.pairs();
         let forces = self.pair_forces();
+        let mut s = Mat2::zeros();
         let (mut c1, mut c2) = (0.0, 0.0);
-        for ((pair, s), f) in pairs.iter().zip(shifts).zip(forces) {
-            if f[0] <= 0.0 {
+        for ((pair, n), f) in pairs.iter().zip(shifts).zip(forces) {
+            if f[0] == 0.0 && f[1] == 0.0 {
                 continue;
             }
-            let b =
-                self.s.cur.x[pair[1] as usize] + shift_vec(&h, *s) - self.s.cur.x[pair[0] as usize];
-            let l2 = b.norm_squared();
-            if l2 > 0.0 {
-                let cross = kt * b.x * b.x * b.y * b.y / l2;
-                c1 += kn * b.x * b.x * b.x * b.x / l2 + cross;
-                c2 += kn * b.y * b.y * b.y * b.y / l2 + cross;
+            let (i, j) = (pair[0] as usize, pair[1] as usize);
+            let b = self.s.cur.x[j] + shift_vec(&h, *n) - self.s.cur.x[i];
+            if stress {
+                let d = sqrt(b.norm_squared());
+                let nrm = b / d;
+                let fj = nrm * f[0] + Vec2::new(-nrm.y, nrm.x) * f[1];
+                s -= outer(b, fj);
+            }
+            if moduli && f[0] > 0.0 {
+                let l2 = b.norm_squared();
+                if l2 > 0.0 {
+                    let cross = kt * b.x * b.x * b.y * b.y / l2;
+                    c1 += kn * b.x * b.x * b.x * b.x / l2 + cross;
+                    c2 += kn * b.y * b.y * b.y * b.y / l2 + cross;
+                }
             }
         }
-        (c1 / vol, c2 / vol)
+        (s, c1, c2)
     }
 
     /// Total solid area of the disks (length^2).
