@@ -2,7 +2,7 @@
 //! and the maps of void cells and particles (seed 000 Fig. 3, seed 001
 //! Figs. 2 and 3), drawn with plotters into SVG.
 
-use crate::experiment::Outcome;
+use crate::experiment::Loading;
 use crate::scene_file::SceneFile;
 use crate::snapshot::Analysis;
 use plotters::prelude::*;
@@ -16,7 +16,7 @@ fn e<E: std::fmt::Debug>(x: E) -> String {
 
 /// `(sigma22 - sigma11) / p0` and the volumetric strain against the
 /// vertical strain (in %), with the snapshot strains marked.
-pub fn stress_strain(o: &Outcome, sf: &SceneFile, path: &Path) -> DrawResult {
+pub fn stress_strain(o: &Loading, sf: &SceneFile, path: &Path) -> DrawResult {
     let root = SVGBackend::new(path, (900, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
     let (top, bottom) = root.split_vertically(560);
@@ -24,7 +24,10 @@ pub fn stress_strain(o: &Outcome, sf: &SceneFile, path: &Path) -> DrawResult {
     let mut vol: Vec<(f64, f64)> = Vec::new();
     for r in &o.series {
         let s = r.stress;
-        pts.push((100.0 * r.strain_vertical, (s[(0, 0)] - s[(1, 1)]) / o.p0));
+        pts.push((
+            100.0 * r.strain_vertical,
+            (s[(0, 0)] - s[(1, 1)]) / o.run.p0,
+        ));
         vol.push((100.0 * r.strain_vertical, 100.0 * r.strain_volumetric));
     }
     let xmax = pts.iter().map(|p| p.0).fold(1e-6, f64::max);

@@ -24,29 +24,6 @@ pub trait Observer {
     fn finish(&mut self, summary: &str);
 }
 
-/// Everything a run produced, for the writers.
-pub struct Outcome {
-    /// Time step used.
-    pub dt: Real,
-    /// Critical step it is a fraction of.
-    pub dt_critical: Real,
-    /// Sample D50 (area-weighted median of the drawn sizes).
-    pub d50: Real,
-    /// End of the frictionless (or low-friction) compaction.
-    pub compacted: CompactionReport,
-    /// After friction was restored at constant p0.
-    pub held: CompactionReport,
-    /// The reference pressure p0 and lateral stress target.
-    pub p0: Real,
-    /// One record per increment.
-    pub series: Vec<IncrementRecord>,
-    /// Summary lines of the snapshots (their files are written as they
-    /// finish).
-    pub snapshot_lines: Vec<String>,
-    /// Total steps.
-    pub steps: u64,
-}
-
 fn law(sf: &SceneFile, mu: Real) -> ContactModel {
     ContactModel::LinearCoulomb(LinearCoulomb {
         kn: sf.contact.kn,
@@ -122,7 +99,7 @@ pub fn run(
     sf: &SceneFile,
     obs: &mut dyn Observer,
     ctl: &mut Control,
-) -> Result<Option<Outcome>, String> {
+) -> Result<Option<Loading>, String> {
     let (mut scene, d50) = prepare(sf)?;
     let dt_critical = scene.critical_time_step();
     let dt = sf.integration.dt_fraction * dt_critical;
@@ -317,7 +294,8 @@ fn snapshot_windows(sf: &SceneFile) -> Vec<(u64, u64)> {
         .collect()
 }
 
-/// A run part-way through its loading: everything a checkpoint holds.
+/// A run's state during its loading (everything a checkpoint holds) and,
+/// once the loading is done, what the writers report.
 pub struct Loading {
     /// The scene.
     pub scene: Scene<'static>,
@@ -364,7 +342,7 @@ pub fn load(
     mut open: Vec<Option<State>>,
     obs: &mut dyn Observer,
     ctl: &mut Control,
-) -> Result<Option<Outcome>, String> {
+) -> Result<Option<Loading>, String> {
     let inc = sf.loading.increment;
     let total = (sf.loading.final_strain / inc).round() as u64;
     let windows = snapshot_windows(sf);
@@ -458,17 +436,7 @@ pub fn load(
         "{total} increments to {:.3} % ({unconverged} reached the step cap)",
         100.0 * sf.loading.final_strain
     ));
-    Ok(Some(Outcome {
-        dt: l.dt,
-        dt_critical: l.dt_critical,
-        d50: l.d50,
-        compacted: l.compacted,
-        held: l.held,
-        p0: l.run.p0,
-        series: l.series,
-        snapshot_lines: l.snapshot_lines,
-        steps: l.steps,
-    }))
+    Ok(Some(l))
 }
 
 /// Rebuilds a [`Loading`] from a checkpoint of the scene file's run.

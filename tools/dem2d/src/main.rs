@@ -16,7 +16,7 @@ mod scene_file;
 mod snapshot;
 mod study;
 
-use experiment::{Observer, Outcome};
+use experiment::{Loading, Observer};
 use indicatif::{ProgressBar, ProgressStyle};
 use scene_file::SceneFile;
 use std::fmt::Write as _;
@@ -322,7 +322,7 @@ fn resume_run(dir: &Path, stop_after: Option<u64>, quiet: bool) -> Result<(), St
 fn finish(
     sf: &SceneFile,
     dir: &Path,
-    o: Option<Outcome>,
+    o: Option<Loading>,
     t0: Instant,
     quiet: bool,
 ) -> Result<(), String> {
@@ -453,7 +453,7 @@ fn analyse_dumps(
     Ok(())
 }
 
-fn summary(sf: &SceneFile, o: &Outcome, wall: f64) -> String {
+fn summary(sf: &SceneFile, o: &Loading, wall: f64) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# dem2d run summary");
     let _ = writeln!(
@@ -471,11 +471,11 @@ fn summary(sf: &SceneFile, o: &Outcome, wall: f64) -> String {
     let _ = writeln!(
         s,
         "with mu = {}: void ratio {:.4}, p0 = {:.4e}, coordination {:.3}, converged {}",
-        sf.contact.mu, h.void_ratio, o.p0, h.coordination, h.converged
+        sf.contact.mu, h.void_ratio, o.run.p0, h.coordination, h.converged
     );
     if let Some(last) = o.series.last() {
         let dev =
-            |r: &dem2d::protocol::IncrementRecord| (r.stress[(0, 0)] - r.stress[(1, 1)]) / o.p0;
+            |r: &dem2d::protocol::IncrementRecord| (r.stress[(0, 0)] - r.stress[(1, 1)]) / o.run.p0;
         let peak = o.series.iter().map(dev).fold(f64::MIN, f64::max);
         let band = o.series.iter().map(|r| r.lateral_error).fold(0.0, f64::max);
         let _ = writeln!(

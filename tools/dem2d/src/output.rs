@@ -1,6 +1,6 @@
 //! Writers: CSV series and tables, legacy VTK for ParaView.
 
-use crate::experiment::Outcome;
+use crate::experiment::Loading;
 use crate::snapshot::Analysis;
 use std::fmt::Write as _;
 use std::io;
@@ -26,7 +26,7 @@ pub const SERIES_COLUMNS: &[&str] = &[
 ];
 
 /// The per-increment series as CSV.
-pub fn series_csv(o: &Outcome) -> String {
+pub fn series_csv(o: &Loading) -> String {
     let mut s = SERIES_COLUMNS.join(",");
     s.push('\n');
     for r in &o.series {
@@ -42,7 +42,7 @@ pub fn series_csv(o: &Outcome) -> String {
             s11,
             s22,
             s12,
-            (s22 - s11) / o.p0,
+            (s22 - s11) / o.run.p0,
             r.coordination,
             r.unbalanced_ratio,
             r.kinetic_energy,
