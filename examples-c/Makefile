@@ -16,7 +16,7 @@ all: $(EXAMPLES)
 $(LIBDIR)/libdem2d.a: $(wildcard $(ROOT)/src/*.rs $(ROOT)/src/*/*.rs)
 	cd $(ROOT) && cargo rustc --profile capi --lib --features capi --crate-type staticlib
 
-build/%: %.c $(LIBDIR)/libdem2d.a $(ROOT)/include/dem2d.h
+build/%: %.c check.h $(LIBDIR)/libdem2d.a $(ROOT)/include/dem2d.h
 	mkdir -p build && $(CC) $(CFLAGS) -I$(ROOT)/include $< -o $@ $(LDLIBS)
 
 build/header_twice: header_twice.cpp $(ROOT)/include/dem2d.h

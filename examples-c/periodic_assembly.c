@@ -8,32 +8,12 @@
  * status code and leave every output untouched. Exit status 0 = all good.
  */
 #include "dem2d.h"
+#include "check.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define CHECK(call)                                                        \
-    do {                                                                   \
-        dem2d_status s_ = (call);                                          \
-        if (s_ != DEM2D_STATUS_OK) {                                       \
-            fprintf(stderr, "%s:%d: %s -> %s\n", __FILE__, __LINE__, #call, \
-                    dem2d_status_str(s_));                                 \
-            return 1;                                                      \
-        }                                                                  \
-    } while (0)
-
-#define EXPECT(call, code)                                                 \
-    do {                                                                   \
-        dem2d_status s_ = (call);                                          \
-        if (s_ != (code)) {                                                \
-            fprintf(stderr, "%s:%d: %s gave %s, expected %s\n", __FILE__,  \
-                    __LINE__, #call, dem2d_status_str(s_),                 \
-                    dem2d_status_str(code));                               \
-            return 1;                                                      \
-        }                                                                  \
-    } while (0)
 
 #define NX 7
 #define NY 7
