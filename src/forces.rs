@@ -15,7 +15,7 @@
 //! `dv . t - rho_i w_i - rho_j w_j`.
 
 use crate::contact::{ContactKinematics, ContactLaw};
-use crate::geom::{sqrt, Mat2, Real, Shift, Vec2};
+use crate::geom::{sqrt, sqrt_pair, Mat2, Real, Shift, Vec2};
 use crate::status::{Result, Status};
 use crate::wall::Wall;
 
@@ -179,7 +179,20 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
 /// Pairs per chunk of the two-pass pair loop.
 const CHUNK: usize = 32;
 
-/// The geometry of one touching pair, between the two passes.
+/// One pair after the distance pass.
+#[derive(Clone, Copy, Default)]
+struct Candidate {
+    p: usize,
+    i: usize,
+    j: usize,
+    bx: Real,
+    by: Real,
+    d2: Real,
+    ri: Real,
+    rj: Real,
+}
+
+/// The geometry of one touching pair, for the law's pass.
 #[derive(Clone, Copy, Default)]
 struct Geometry {
     p: usize,
@@ -265,15 +278,21 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
     // The run of pairs sharing `ci`: its force and torque in registers.
     let mut ci = usize::MAX;
     let (mut fxi, mut fyi, mut ti) = (0.0, 0.0, 0.0);
-    // Pairs go in chunks through two passes. The first finds the touching
-    // pairs and their geometry (the root and the divisions, independent
-    // from pair to pair, so the processor overlaps them); the second applies
-    // the law and adds the forces, without waiting on those long latencies.
+    // Pairs go in chunks through three passes: distances (which pairs
+    // touch), geometry of the touching ones (the root and the divisions),
+    // then the law and the forces, which so never wait on those long
+    // latencies.
+    let mut cand = [Candidate::default(); CHUNK];
     let mut geo = [Geometry::default(); CHUNK];
     let mut p0 = 0;
     while p0 < np {
         let p1 = (p0 + CHUNK).min(np);
-        let mut nt = 0;
+        // Pass 1, distances: a candidate is written for every pair and
+        // counted only when the disks touch, so that the unpredictable
+        // touching test is not a branch. Every pair's recorded force is
+        // zeroed here (a touching pair's is written again in pass 3), and so
+        // is the history of each pair that does not touch.
+        let mut nc = 0;
         for p in p0..p1 {
             let [i, j] = pairs[p];
             let (i, j) = (i as usize, j as usize);
@@ -296,42 +315,85 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
             };
             let d2 = bx * bx + by * by;
             let rs = ri + rj;
-            if d2 >= rs * rs {
-                for v in &mut hist[p * hl..(p + 1) * hl] {
-                    *v = 0.0;
-                }
-                pair_force[p] = [0.0, 0.0];
-                continue;
-            }
-            let d = sqrt(d2);
-            let delta = rs - d;
-            let rmin = if ri < rj { ri } else { rj };
-            if d == 0.0 {
-                return Err(Status::OverlapTooLarge);
-            }
-            if !below_ratio(delta, rmin, st.max_overlap_ratio) {
-                let ratio = delta / rmin;
-                if ratio > fr.max_overlap_fraction {
-                    return Err(Status::OverlapTooLarge);
-                }
-                if ratio > st.max_overlap_ratio {
-                    st.max_overlap_ratio = ratio;
-                }
-            }
-            geo[nt] = Geometry {
+            // Not `d2 < rs * rs`: a NaN distance goes on, to be caught as a
+            // non-finite state after the step.
+            let touching = !(d2 >= rs * rs);
+            cand[nc] = Candidate {
                 p,
                 i,
                 j,
                 bx,
                 by,
-                nx: bx / d,
-                ny: by / d,
-                delta,
-                rho_i: ri - 0.5 * delta,
-                rho_j: rj - 0.5 * delta,
+                d2,
+                ri,
+                rj,
             };
-            nt += 1;
+            nc += touching as usize;
+            pair_force[p] = [0.0, 0.0];
+            // The scene's histories go to a buffer of their own, so every
+            // one may be zeroed; the caller's are read back in pass 3.
+            if SPLIT || !touching {
+                for v in &mut hist[p * hl..(p + 1) * hl] {
+                    *v = 0.0;
+                }
+            }
         }
+        // Pass 2, the geometry of the touching pairs: roots two at a time,
+        // divisions independent from pair to pair, so that the processor
+        // overlaps their latencies.
+        let mut nt = 0;
+        macro_rules! geometry {
+            ($c:expr, $d:expr) => {{
+                let Candidate {
+                    p,
+                    i,
+                    j,
+                    bx,
+                    by,
+                    d2: _,
+                    ri,
+                    rj,
+                } = $c;
+                let d: Real = $d;
+                let delta = (ri + rj) - d;
+                let rmin = if ri < rj { ri } else { rj };
+                if d == 0.0 {
+                    return Err(Status::OverlapTooLarge);
+                }
+                if !below_ratio(delta, rmin, st.max_overlap_ratio) {
+                    let ratio = delta / rmin;
+                    if ratio > fr.max_overlap_fraction {
+                        return Err(Status::OverlapTooLarge);
+                    }
+                    if ratio > st.max_overlap_ratio {
+                        st.max_overlap_ratio = ratio;
+                    }
+                }
+                geo[nt] = Geometry {
+                    p,
+                    i,
+                    j,
+                    bx,
+                    by,
+                    nx: bx / d,
+                    ny: by / d,
+                    delta,
+                    rho_i: ri - 0.5 * delta,
+                    rho_j: rj - 0.5 * delta,
+                };
+                nt += 1;
+            }};
+        }
+        let mut two = cand[..nc].chunks_exact(2);
+        for c in &mut two {
+            let (da, db) = sqrt_pair(c[0].d2, c[1].d2);
+            geometry!(c[0], da);
+            geometry!(c[1], db);
+        }
+        for c in two.remainder() {
+            geometry!(*c, sqrt(c.d2));
+        }
+        // Pass 3: the law and the forces.
         for g in &geo[..nt] {
             let Geometry {
                 p,

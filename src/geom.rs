@@ -20,34 +20,40 @@ pub fn sqrt(x: Real) -> Real {
     libm::sqrt(x)
 }
 
+/// `(sqrt(a), sqrt(b))`, bit for bit, in one `sqrtpd` on x86-64 (two
+/// correctly rounded roots at the cost of about one).
+#[inline(always)]
+pub fn sqrt_pair(a: Real, b: Real) -> (Real, Real) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_pd, _mm_sqrt_pd, _mm_unpackhi_pd};
+        // SAFETY: SSE2 is part of the x86-64 baseline, so these intrinsics
+        // are available on every x86-64 target; they touch no memory.
+        #[allow(unused_unsafe)]
+        unsafe {
+            let r = _mm_sqrt_pd(_mm_set_pd(b, a));
+            (_mm_cvtsd_f64(r), _mm_cvtsd_f64(_mm_unpackhi_pd(r, r)))
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        (sqrt(a), sqrt(b))
+    }
+}
+
 /// `sqrt(v[0]) + sqrt(v[1]) + ...`, added in order from 0, so the result
 /// has the bits of a loop of [`sqrt`] and `+=`. On x86-64 the roots are
 /// taken two at a time (`sqrtpd`, correctly rounded like `sqrtsd`), which
 /// halves their cost.
 pub fn sum_of_roots(v: &[Real]) -> Real {
     let mut s = 0.0;
-    #[cfg(target_arch = "x86_64")]
-    {
-        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_pd, _mm_sqrt_pd, _mm_unpackhi_pd};
-        let mut pairs = v.chunks_exact(2);
-        for c in &mut pairs {
-            // SAFETY: SSE2 is part of the x86-64 baseline, so these
-            // intrinsics are available on every x86-64 target; they touch
-            // no memory.
-            #[allow(unused_unsafe)]
-            let (a, b) = unsafe {
-                let r = _mm_sqrt_pd(_mm_set_pd(c[1], c[0]));
-                (_mm_cvtsd_f64(r), _mm_cvtsd_f64(_mm_unpackhi_pd(r, r)))
-            };
-            s += a;
-            s += b;
-        }
-        for x in pairs.remainder() {
-            s += sqrt(*x);
-        }
+    let mut pairs = v.chunks_exact(2);
+    for c in &mut pairs {
+        let (a, b) = sqrt_pair(c[0], c[1]);
+        s += a;
+        s += b;
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    for x in v {
+    for x in pairs.remainder() {
         s += sqrt(*x);
     }
     s

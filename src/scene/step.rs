@@ -299,8 +299,10 @@ impl<'a> Scene<'a> {
             let (acc, acc_w) = (&s.scratch.acc[..n], &s.scratch.acc_w[..n]);
             let c_new_dt = c_new * dt;
             let mag2 = &mut s.scratch.mag2[..n];
+            // `$acc`: the old accelerations are read (by damping, or by an
+            // integrator that kicks with them).
             macro_rules! kick {
-                ($damped:expr) => {
+                ($damped:expr, $acc:expr) => {
                     for k in 0..n {
                         let im = ims[k];
                         let ii = iis[k];
@@ -312,7 +314,7 @@ impl<'a> Scene<'a> {
                         let mut vd = dv[k];
                         let mut wd = dw[k];
                         let (mut ve, mut we) = (vd, wd);
-                        if keep_acc {
+                        if $acc {
                             let (a, aw) = (acc[k], acc_w[k]);
                             ve += a * co.eval;
                             we += aw * co.eval;
@@ -343,10 +345,15 @@ impl<'a> Scene<'a> {
                     }
                 };
             }
-            if damp == Damping::NONE {
-                kick!(false);
+            if damp != Damping::NONE {
+                kick!(true, keep_acc);
+            } else if keep_acc && co.kick != 0.0 {
+                kick!(false, true);
             } else {
-                kick!(true);
+                // Without damping only the kick weight reads the old
+                // accelerations; at weight 0 (velocity Verlet, symplectic
+                // Euler) they are not streamed in again.
+                kick!(false, false);
             }
             unbalanced = crate::geom::sum_of_roots(mag2);
         }
