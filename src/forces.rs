@@ -315,8 +315,9 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
             };
             let d2 = bx * bx + by * by;
             let rs = ri + rj;
-            // Not `d2 < rs * rs`: a NaN distance goes on, to be caught as a
-            // non-finite state after the step.
+            // Not `d2 < rs * rs`: a NaN goes on as touching, to be caught
+            // as a non-finite state after the step.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
             let touching = !(d2 >= rs * rs);
             cand[nc] = Candidate {
                 p,
