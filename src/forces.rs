@@ -178,6 +178,7 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
 
 /// Pairs per chunk of the two-pass pair loop.
 const CHUNK: usize = 32;
+const _: () = assert!(CHUNK.is_power_of_two());
 
 /// One pair after the distance pass.
 #[derive(Clone, Copy, Default)]
@@ -319,7 +320,8 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
             // as a non-finite state after the step.
             #[allow(clippy::neg_cmp_op_on_partial_ord)]
             let touching = !(d2 >= rs * rs);
-            cand[nc] = Candidate {
+            // `nc < CHUNK` always; the mask only spares the bounds check.
+            cand[nc & (CHUNK - 1)] = Candidate {
                 p,
                 i,
                 j,

@@ -300,15 +300,18 @@ impl<'a> Scene<'a> {
             let c_new_dt = c_new * dt;
             let mag2 = &mut s.scratch.mag2[..n];
             // `$acc`: the old accelerations are read (by damping, or by an
-            // integrator that kicks with them).
+            // integrator that kicks with them); `$grav`: gravity is added.
+            // Without either, or damping, the force arrays are only read:
+            // adding a zero changes no bit of a contact-force sum (such sums
+            // start at +0 and never become -0), and so is skipped.
             macro_rules! kick {
-                ($damped:expr, $acc:expr) => {
+                ($damped:expr, $acc:expr, $grav:expr) => {
                     for k in 0..n {
                         let im = ims[k];
                         let ii = iis[k];
                         let mass = masses[k];
                         let inertia = inertias[k];
-                        let f = df[k] + g * mass;
+                        let f = if $grav { df[k] + g * mass } else { df[k] };
                         // Its root is summed after the loop.
                         mag2[k] = f.x * f.x + f.y * f.y + 0.0;
                         let mut vd = dv[k];
@@ -330,8 +333,12 @@ impl<'a> Scene<'a> {
                         } else {
                             (f, dtq[k])
                         };
-                        df[k] = fd;
-                        dtq[k] = td;
+                        if $damped || $grav {
+                            df[k] = fd;
+                        }
+                        if $damped {
+                            dtq[k] = td;
+                        }
                         let v = vd + fd * (c_new_dt * im);
                         let w = wd + td * (c_new_dt * ii);
                         dv[k] = v;
@@ -345,15 +352,17 @@ impl<'a> Scene<'a> {
                     }
                 };
             }
+            // Without damping only the kick weight reads the old
+            // accelerations; at weight 0 (velocity Verlet, symplectic Euler)
+            // they are not streamed in again.
+            let kick_acc = keep_acc && co.kick != 0.0;
+            let grav = g != Vec2::zeros();
             if damp != Damping::NONE {
-                kick!(true, keep_acc);
-            } else if keep_acc && co.kick != 0.0 {
-                kick!(false, true);
+                kick!(true, keep_acc, true);
+            } else if kick_acc || grav {
+                kick!(false, kick_acc, grav);
             } else {
-                // Without damping only the kick weight reads the old
-                // accelerations; at weight 0 (velocity Verlet, symplectic
-                // Euler) they are not streamed in again.
-                kick!(false, false);
+                kick!(false, false, false);
             }
             unbalanced = crate::geom::sum_of_roots(mag2);
         }
