@@ -28,6 +28,7 @@ extern crate std;
 pub mod arena;
 pub mod cell;
 pub mod contact;
+pub mod fabric;
 #[cfg(feature = "capi")]
 pub mod ffi;
 pub mod forces;

@@ -32,3 +32,25 @@ impl Scene<'_> {
         Ok(())
     }
 }
+
+impl Scene<'_> {
+    /// The disk-disk contacts of the last force evaluation as the fabric
+    /// module takes them ([`crate::fabric::Contacts`]): positions, listed
+    /// pairs and shifts, their `[normal, tangential]` forces (pairs with no
+    /// force are skipped there), and the periodic cell or the open plane.
+    /// Wall contacts are not included.
+    pub fn contacts(&self) -> crate::fabric::Contacts<'_> {
+        let (pairs, shifts) = self.pairs();
+        crate::fabric::Contacts {
+            positions: self.positions(),
+            pairs,
+            shifts,
+            forces: self.pair_forces(),
+            domain: if self.cell.periodic {
+                crate::graph::Domain::Periodic(self.cell.h)
+            } else {
+                crate::graph::Domain::Open
+            },
+        }
+    }
+}
