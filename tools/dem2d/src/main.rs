@@ -10,6 +10,7 @@ mod charts;
 mod checkpoint;
 mod dump;
 mod experiment;
+mod fabric;
 mod host;
 mod output;
 mod scene_file;
@@ -382,6 +383,33 @@ fn snapshot_lines(a: &snapshot::Analysis) -> Vec<String> {
     for (k, val) in &a.structures {
         v.push(format!("    {k} = {val:.4}"));
     }
+    v.extend(fabric_lines(a));
+    v
+}
+
+/// The summary's fabric lines (the full list is in `fabric.csv`).
+fn fabric_lines(a: &snapshot::Analysis) -> Vec<String> {
+    let get = |k: &str| a.fabric.iter().find(|(n, _)| n == k).map(|(_, v)| *v);
+    let mut v = Vec::new();
+    if let (Some(dc), Some(bf), Some(e2)) = (
+        get("contact_anisotropy_dc"),
+        get("force_anisotropy_Bf"),
+        get("sff_eq2_error_over_p"),
+    ) {
+        v.push(format!(
+            "    fabric: contact anisotropy d^c = {dc:.4}, force anisotropy B^f = {bf:.4}, stress-force-fabric (eq. 2) error {e2:.4} p"
+        ));
+    }
+    if let (Some(e), Some(wp), Some(wv), Some(df)) = (
+        get("void_ratio_cells"),
+        get("particle_coordination"),
+        get("cell_coordination"),
+        get("cell_fabric_anisotropy_dF"),
+    ) {
+        v.push(format!(
+            "    void cells: void ratio {e:.4}, coordination {wp:.3} (particles) {wv:.3} (cells), cell fabric anisotropy d^F = {df:.4}"
+        ));
+    }
     v
 }
 
@@ -400,6 +428,7 @@ fn write_snapshot(sd: &Path, a: &snapshot::Analysis, beta: f64, label: &str) -> 
     output::write(sd, "cell.csv", &cell).map_err(io)?;
     output::write(sd, "cells.csv", &output::cells_csv(a)).map_err(io)?;
     output::write(sd, "particles.csv", &output::particles_csv(a)).map_err(io)?;
+    output::write(sd, "fabric.csv", &output::fabric_csv(a)).map_err(io)?;
     output::write(sd, "cells.vtk", &output::cells_vtk(a)).map_err(io)?;
     output::write(sd, "particles.vtk", &output::particles_vtk(a)).map_err(io)?;
     charts::cell_map(
@@ -445,6 +474,9 @@ fn analyse_dumps(
     );
     for (k, v) in &an.structures {
         let _ = writeln!(s, "    {k} = {v:.4}");
+    }
+    for line in fabric_lines(&an) {
+        let _ = writeln!(s, "{line}");
     }
     output::write(dir, "summary.txt", &s).map_err(|e| format!("{}: {e}", dir.display()))?;
     if !quiet {

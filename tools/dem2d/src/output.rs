@@ -73,6 +73,13 @@ pub const CELL_COLUMNS: &[&str] = &[
     "cluster",
 ];
 
+/// The fabric values of a snapshot as one row under their names.
+pub fn fabric_csv(a: &Analysis) -> String {
+    let names: Vec<&str> = a.fabric.iter().map(|(k, _)| k.as_str()).collect();
+    let values: Vec<String> = a.fabric.iter().map(|(_, v)| format!("{v:.17e}")).collect();
+    format!("{}\n{}\n", names.join(","), values.join(","))
+}
+
 /// The per-cell table of a snapshot.
 pub fn cells_csv(a: &Analysis) -> String {
     let mut s = CELL_COLUMNS.join(",");

@@ -115,6 +115,8 @@ pub struct Analysis {
     pub counts: [u32; 4],
     /// Named scalars of the structure analysis (seed 001).
     pub structures: Vec<(String, Real)>,
+    /// Named fabric values (seed 002), see `crate::fabric`.
+    pub fabric: Vec<(String, Real)>,
 }
 
 /// Analyses the motion from `a` to `b`: geometry and contacts of `a`,
@@ -169,17 +171,19 @@ pub fn analyse_motion(
     let pairs: Vec<[u32; 2]> = a.contacts.iter().map(|c| c.0).collect();
     let shifts: Vec<[i32; 2]> = a.contacts.iter().map(|c| c.1).collect();
     let forces: Vec<Real> = a.contacts.iter().map(|c| c.2[0]).collect();
+    let force_pairs: Vec<[Real; 2]> = a.contacts.iter().map(|c| c.2).collect();
+    let domain = if a.periodic {
+        Domain::Periodic(a.h)
+    } else {
+        Domain::Open
+    };
     let asm = Assembly {
         positions: &a.x,
         radii: &a.r,
         pairs: &pairs,
         shifts: &shifts,
         forces: &forces,
-        domain: if a.periodic {
-            Domain::Periodic(a.h)
-        } else {
-            Domain::Open
-        },
+        domain,
     };
     let motion = Motion {
         motion: &disp,
@@ -262,6 +266,16 @@ pub fn analyse_motion(
         ("valence_least_deforming".to_string(), st.low_valence),
         ("valence_most_deforming".to_string(), st.high_valence),
     ];
+    let fabric = crate::fabric::scalars(
+        &vc,
+        &dem2d::fabric::Contacts {
+            positions: &a.x,
+            pairs: &pairs,
+            shifts: &shifts,
+            forces: &force_pairs,
+            domain,
+        },
+    );
     let mut fastest = vec![false; n];
     for &p in vc.structures.fastest {
         fastest[p as usize] = true;
@@ -278,6 +292,7 @@ pub fn analyse_motion(
         mean_gradient: vc.means.gradient,
         counts: [r.nodes, r.edges, r.cells, r.rattlers],
         structures,
+        fabric,
     })
 }
 

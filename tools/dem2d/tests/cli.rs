@@ -72,12 +72,33 @@ fn a_tiny_scene_runs_end_to_end_and_its_outputs_parse() {
     assert!(!cells.is_empty());
     let (_, parts) = csv(&snap.join("particles.csv"));
     assert_eq!(parts.len(), 120);
+    // The fabric values: one row under their names; on the torus Euler's
+    // relation and the void-ratio identities (seed 002, eqs. 12-13) hold to
+    // rounding, and the stress-force-fabric relation (eq. 2) reproduces
+    // the stress to a fraction of the pressure.
+    let (fh, fv) = csv(&snap.join("fabric.csv"));
+    assert_eq!(fv.len(), 1);
+    let get = |k: &str| {
+        fv[0][fh
+            .iter()
+            .position(|h| h == k)
+            .unwrap_or_else(|| panic!("{k}"))]
+    };
+    assert_eq!(get("euler_characteristic"), 0.0);
+    assert!((get("void_ratio_cells") - get("void_ratio_eq13")).abs() < 1e-12);
+    assert!((get("cell_coordination") - get("euler_cell_coordination")).abs() < 1e-12);
+    assert!(get("void_ratio_cells") > 0.0 && get("void_ratio_cells") < 0.5);
+    assert!(get("sff_eq2_error_over_p") < 0.1, "{fh:?} {fv:?}");
+    assert!((0.0..=2.0).contains(&get("contact_anisotropy_dc")));
     // The velocity field of the loading increment after the snapshot start.
     let (vh, vcells) = csv(&snap.join("velocity/cells.csv"));
     assert_eq!(vh, ch);
     assert!(!vcells.is_empty());
     let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
     assert!(summary.contains("mean velocity gradient"), "{summary}");
+    assert!(summary.contains("fabric: contact anisotropy"), "{summary}");
+    let (vfh, _) = csv(&snap.join("velocity/fabric.csv"));
+    assert_eq!(vfh, fh);
     let vtk = std::fs::read_to_string(snap.join("cells.vtk")).unwrap();
     assert!(vtk.starts_with("# vtk DataFile Version 3.0\n"));
     let polys = vtk
