@@ -1,6 +1,13 @@
 //! Void-cell and void-vector fabrics (seed 002, eqs. 8-10 and 21-23) and
 //! the void-ratio and coordination identities (eqs. 11-15, Euler's
 //! relation) on lattices and perturbed periodic assemblies.
+//!
+//! Tolerances: lattice values are means of a few hundred floating-point
+//! terms of size about 1, so 1e-14 (some 50 ulps) bounds their rounding;
+//! 1e-13 where a quotient of such means enters (`4 dev(T) / tr(T)`,
+//! `2 (F1 - F2) / (F1 + F2)`), 1e-12 for principal angles (an `atan2` of
+//! nearly cancelling differences) and for sums over all cells compared with
+//! `det h`. Counts and Euler characteristics are exact.
 
 mod voidcell_common;
 

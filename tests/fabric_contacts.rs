@@ -1,6 +1,12 @@
 //! Contact-normal fabric and the stress-force-fabric relation (seed 002,
 //! eqs. 1-7) on lattices, synthetic directional data and under rotation
 //! and relabelling.
+//!
+//! Tolerances: a unit normal `b / |b|` carries about one ulp, so means of
+//! `n n` agree with their exact values to 1e-15 and `D = 4 (N - I/2)` to
+//! 1e-14; reordered sums (relabelling) and rotated coordinates of size ~10
+//! agree to 1e-13 relative. The synthetic star data test the order of the
+//! approximations, with bounds stated beside each check.
 
 mod voidcell_common;
 
