@@ -16,7 +16,24 @@
 //! tangential dashpot. See `docs/PERFORMANCE.md`, "dem2d beside LAMMPS".
 //!
 //! The agreement checks (two-disk collision in both engines, forces of the
-//! first evaluation of the same dense state) run first.
+//! first evaluation of the same dense state) run first; the force checks
+//! only on the dense states of at most `--agreement-max` disks (each dumps
+//! and compares every force through LAMMPS).
+//!
+//! Large states are tiled: `k x k` copies of a periodic state of `m` disks
+//! in a square cell `k` times wider are a periodic state of `n = k^2 m`
+//! disks with the same contacts and the same forces in every copy (building
+//! 10^6 disks by `benches/common`'s compression would take about 15
+//! minutes). Sizes above 64 000 that are `k^2 m` for a standard size `m`
+//! (4 000, 16 000, 64 000; the largest is taken) are tiled automatically,
+//! e.g. 1 024 000 = 4 x 4 x 64 000; `--tile-from M` tiles from `M` disks
+//! instead and `--tile-from 0` builds every size by `benches/common`.
+//! Identifiers (LAMMPS atoms 1..n) run copy by copy, the copies in rows,
+//! each in the base's order. The dense copies keep the base's velocities
+//! and spins; the gas copies get fresh velocities drawn as `common::gas`
+//! draws them (components uniform in [-0.5, 0.5), seeded; spins zero, as
+//! there), so that the copies do not move in step. The tiled data file is
+//! written again on every run (`<scene>_<n>_tiled_<m>.data`).
 //!
 //! ```text
 //! cargo run --release --example lammps_compare -- [options]
@@ -29,8 +46,15 @@
 //!   --skin 0.1                 dem2d Verlet skin (D50 = 1)
 //!   --lammps-skin 0.1          LAMMPS `neighbor` skin
 //!   --work target/lammps-compare   data files, inputs, logs, cached states
-//!   --out docs/charts/lammps_compare.csv
+//!   --out docs/charts/lammps_compare.csv   medians and ratios; beside it
+//!                              lammps_compare<suffix>_runs.csv (every run)
+//!                              and lammps_agreement<suffix>.csv for an out
+//!                              name lammps_compare<suffix>.csv (<stem>_runs
+//!                              and <stem>_agreement.csv for other names)
 //!   --lmp lmp                  the LAMMPS binary
+//!   --tile-from M              tile every size from the state of M disks
+//!                              (0: never; default: automatic, see above)
+//!   --agreement-max 100000     largest dense state of the force checks
 //! ```
 //!
 //! LAMMPS styles: `granular` is `pair_style granular` with `hooke`,
@@ -74,6 +98,14 @@ fn law(zeta: Real) -> LinearCoulomb {
     }
 }
 
+/// Step parameters of every dem2d scene here: the law with damping ratio
+/// `zeta`, Verlet skin `skin`, nothing else.
+fn params(skin: Real, zeta: Real) -> StepParams {
+    let mut p = StepParams::new(ContactModel::LinearCoulomb(law(zeta)));
+    p.skin = skin;
+    p
+}
+
 // ---------------------------------------------------------------- options
 
 struct Opts {
@@ -87,6 +119,11 @@ struct Opts {
     work: PathBuf,
     out: PathBuf,
     lmp: String,
+    /// `None`: tile large sizes automatically (see [`tiling`]); `Some(0)`:
+    /// never tile; `Some(m)`: tile from the state of `m` disks.
+    tile_from: Option<usize>,
+    /// The force agreement runs on the dense states up to this size.
+    agreement_max: usize,
 }
 
 fn opts() -> Opts {
@@ -101,6 +138,8 @@ fn opts() -> Opts {
         work: PathBuf::from("target/lammps-compare"),
         out: PathBuf::from("docs/charts/lammps_compare.csv"),
         lmp: "lmp".into(),
+        tile_from: None,
+        agreement_max: 100_000,
     };
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut k = 0;
@@ -129,6 +168,8 @@ fn opts() -> Opts {
             "--work" => o.work = val.into(),
             "--out" => o.out = val.into(),
             "--lmp" => o.lmp = val.clone(),
+            "--tile-from" => o.tile_from = Some(val.parse().unwrap()),
+            "--agreement-max" => o.agreement_max = val.parse().unwrap(),
             _ => panic!("unknown option {key}"),
         }
         k += 2;
@@ -194,11 +235,9 @@ impl State {
     /// A fresh dem2d scene of this state (no contact history), with the
     /// damping ratio `zeta`.
     fn scene(&self, skin: Real, zeta: Real) -> Scene<'static> {
-        let mut p = StepParams::new(ContactModel::LinearCoulomb(law(zeta)));
-        p.skin = skin;
         let mut sc = Scene::new(
             Capacities::for_particles(self.len()),
-            p,
+            params(skin, zeta),
             Cell::periodic_rect(self.side, self.side),
         )
         .unwrap();
@@ -256,6 +295,49 @@ impl State {
             .unwrap();
         }
         fs::write(path, s).unwrap();
+    }
+
+    /// `k x k` copies of this periodic state in a square cell `k` times
+    /// wider: again a periodic packing, with the same contacts and the same
+    /// forces in every copy. Identifiers run copy by copy, the copies in
+    /// rows (`a` along x, `b` along y: copy `b k + a` at offset `(a, b)
+    /// side` holds identifiers `(b k + a) m ..` in the base's order);
+    /// velocities and spins are copied.
+    fn tiled(&self, k: usize) -> State {
+        let m = self.len();
+        let side = k as Real * self.side;
+        let mut s = State {
+            side,
+            x: Vec::with_capacity(k * k * m),
+            v: Vec::with_capacity(k * k * m),
+            omega: Vec::with_capacity(k * k * m),
+            radius: Vec::with_capacity(k * k * m),
+            density: self.density,
+        };
+        for b in 0..k {
+            for a in 0..k {
+                let off = Vec2::new(a as Real * self.side, b as Real * self.side);
+                for i in 0..m {
+                    let x = self.x[i] + off;
+                    s.x.push(Vec2::new(wrap(x.x, side), wrap(x.y, side)));
+                }
+                s.v.extend_from_slice(&self.v);
+                s.omega.extend_from_slice(&self.omega);
+                s.radius.extend_from_slice(&self.radius);
+            }
+        }
+        s
+    }
+
+    /// Fresh velocities drawn as `common::gas` draws them (components
+    /// uniform in [-0.5, 0.5) from the generator seeded with `seed`, here in
+    /// identifier order), spins zero as there.
+    fn redraw_velocities(&mut self, seed: u64) {
+        let mut rng = common::Rng(seed);
+        for k in 0..self.len() {
+            self.v[k] = Vec2::new(rng.uniform() - 0.5, rng.uniform() - 0.5);
+            self.omega[k] = 0.0;
+        }
     }
 
     /// Reads a data file written by [`State::write_data`].
@@ -363,13 +445,80 @@ impl Kind {
     }
 }
 
-/// The state of a benchmark scene, built by `benches/common` once and
-/// cached as a data file in the work folder.
-fn state(kind: Kind, n: usize, work: &Path) -> (State, PathBuf) {
+/// The sizes `benches/common` builds (their states are cached in the work
+/// folder by a full run) and large states are tiled from.
+const STANDARD: [usize; 3] = [4000, 16000, 64000];
+
+/// Seed of `common::gas`'s velocities, used again for a tiled gas.
+const GAS_SEED: u64 = 7;
+
+/// `(m, k)` when the state of `n` disks is made of `k x k` tiles of the
+/// state of `m` disks (`n = k^2 m`, k >= 2): `--tile-from M` asks for it
+/// (0: never tile); without it, sizes above the largest standard one are
+/// tiled from the largest standard size that fits.
+fn tiling(n: usize, tile_from: Option<usize>) -> Option<(usize, usize)> {
+    let tiles = |m: usize| {
+        if m == 0 || n % m != 0 {
+            return None;
+        }
+        let q = n / m;
+        let k = (q as f64).sqrt().round() as usize;
+        (k * k == q && k >= 2).then_some(k)
+    };
+    match tile_from {
+        Some(0) => None,
+        Some(m) if m == n => None,
+        Some(m) => {
+            let k = tiles(m).unwrap_or_else(|| panic!("{n} disks are not k^2 x {m} (k >= 2)"));
+            Some((m, k))
+        }
+        None if n > STANDARD[STANDARD.len() - 1] => STANDARD
+            .iter()
+            .rev()
+            .find_map(|&m| tiles(m).map(|k| (m, k))),
+        None => None,
+    }
+}
+
+/// The state of a benchmark scene of `n` disks, its data file and how it was
+/// made: tiled from a smaller state (see [`tiling`]), or built by
+/// `benches/common` once and cached as a data file in the work folder.
+fn state(kind: Kind, n: usize, o: &Opts) -> (State, PathBuf, String) {
+    let Some((m, k)) = tiling(n, o.tile_from) else {
+        return built(kind, n, &o.work);
+    };
+    let (base, _, how) = built(kind, m, &o.work);
+    let t = Instant::now();
+    let mut s = base.tiled(k);
+    if kind == Kind::Gas {
+        // Copies of the gas would move in step: fresh velocities instead.
+        s.redraw_velocities(GAS_SEED);
+    }
+    // Tiling is cheap: redone every time, so the file cannot be stale.
+    let path = o.work.join(format!("{}_{n}_tiled_{m}.data", kind.name()));
+    s.write_data(&path);
+    eprintln!(
+        "tiled {} n={n} from {k} x {k} copies of n={m} in {:.1} s",
+        kind.name(),
+        t.elapsed().as_secs_f64()
+    );
+    let how = format!(
+        "{k} x {k} tiles of the {m}-disk state ({how}){}",
+        if kind == Kind::Gas {
+            ", fresh velocities"
+        } else {
+            ""
+        }
+    );
+    (s, path, how)
+}
+
+/// The state of `n` disks built by `benches/common` (or read from the cache).
+fn built(kind: Kind, n: usize, work: &Path) -> (State, PathBuf, String) {
     let path = work.join(format!("{}_{n}.data", kind.name()));
     if let Some(s) = State::read_data(&path) {
         if s.len() == n {
-            return (s, path);
+            return (s, path, "benches/common, cached".into());
         }
     }
     let t = Instant::now();
@@ -379,12 +528,9 @@ fn state(kind: Kind, n: usize, work: &Path) -> (State, PathBuf) {
     };
     let s = State::of(&sc);
     s.write_data(&path);
-    eprintln!(
-        "built {} n={n} in {:.1} s",
-        kind.name(),
-        t.elapsed().as_secs_f64()
-    );
-    (s, path)
+    let secs = t.elapsed().as_secs_f64();
+    eprintln!("built {} n={n} in {secs:.1} s", kind.name());
+    (s, path, format!("benches/common, built in {secs:.0} s"))
 }
 
 // ---------------------------------------------------------------- LAMMPS
@@ -764,8 +910,15 @@ fn forces_after(
 /// dem2d: a fresh scene of the state, forces of the initial state computed
 /// (as LAMMPS's setup does, outside its loop time), then `steps` timed
 /// steps with the gas rescaled every [`RESCALE_EVERY`] steps. Returns
-/// `(wall seconds, CPU seconds, rebuilds)`.
-fn time_dem2d(s: &State, dt: Real, steps: u64, t_gas: Option<Real>, skin: Real) -> (f64, f64, u64) {
+/// `(wall seconds, CPU seconds, rebuilds, resident bytes the scene added)`.
+fn time_dem2d(
+    s: &State,
+    dt: Real,
+    steps: u64,
+    t_gas: Option<Real>,
+    skin: Real,
+) -> (f64, f64, u64, f64) {
+    let rss0 = memory_status("VmRSS:");
     let mut sc = s.scene(skin, ZETA);
     sc.compute_forces().unwrap();
     let mut rebuilds = 0;
@@ -780,7 +933,9 @@ fn time_dem2d(s: &State, dt: Real, steps: u64, t_gas: Option<Real>, skin: Real) 
             }
         }
     }
-    (t.elapsed().as_secs_f64(), cpu_seconds() - cpu, rebuilds)
+    let secs = t.elapsed().as_secs_f64();
+    let cpu = cpu_seconds() - cpu;
+    (secs, cpu, rebuilds, memory_status("VmRSS:") - rss0)
 }
 
 /// CPU seconds (user + system) this process has used, from
@@ -818,6 +973,51 @@ struct Case {
     /// The same per CPU second of the engine's process.
     pps_cpu: Vec<Vec<f64>>,
     rebuilds: Vec<u64>,
+    /// Resident bytes a dem2d scene added during its timed run (largest).
+    dem2d_rss: f64,
+    /// LAMMPS's memory estimate (Mbytes) per style, from its last run.
+    lammps_mb: Vec<Option<f64>>,
+}
+
+/// The files written beside `--out`: every timed run and the agreement
+/// checks. `lammps_compare<suffix>.csv` gives `lammps_compare<suffix>_runs.csv`
+/// and `lammps_agreement<suffix>.csv`; another name `<stem>.csv` gives
+/// `<stem>_runs.csv` and `<stem>_agreement.csv`.
+fn siblings(out: &Path) -> (PathBuf, PathBuf) {
+    let stem = out
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("lammps_compare");
+    let (runs, agree) = match stem.strip_prefix("lammps_compare") {
+        Some(suffix) => (
+            format!("lammps_compare{suffix}_runs.csv"),
+            format!("lammps_agreement{suffix}.csv"),
+        ),
+        None => (format!("{stem}_runs.csv"), format!("{stem}_agreement.csv")),
+    };
+    (out.with_file_name(runs), out.with_file_name(agree))
+}
+
+/// LAMMPS's own estimate of its memory, in Mbytes ("Per MPI rank memory
+/// allocation", the maximum over ranks).
+fn lammps_mbytes(log: &str) -> Option<f64> {
+    log.lines()
+        .find(|l| l.starts_with("Per MPI rank memory allocation"))
+        .and_then(|l| l.split('|').nth(2))
+        .and_then(|v| v.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+}
+
+/// A memory field of this process in bytes (`VmRSS:` resident, `VmHWM:`
+/// peak resident, from `/proc/self/status`; 0 where it is not readable).
+fn memory_status(field: &str) -> f64 {
+    fs::read_to_string("/proc/self/status")
+        .unwrap_or_default()
+        .lines()
+        .find_map(|l| l.strip_prefix(field))
+        .and_then(|v| v.split_whitespace().next())
+        .and_then(|v| v.parse::<f64>().ok())
+        .map_or(0.0, |kb| kb * 1024.0)
 }
 
 fn main() {
@@ -873,7 +1073,8 @@ fn main() {
     let mut cases = Vec::new();
     for &n in &o.sizes {
         for kind in [Kind::Dense, Kind::Gas] {
-            let (state, data) = state(kind, n, &o.work);
+            let (state, data, how) = state(kind, n, &o);
+            println!("state {} n={n}: {how}", kind.name());
             let sc = state.scene(o.skin, ZETA);
             let dt = sc.default_time_step();
             let t_gas = (kind == Kind::Gas).then(|| temperature(&sc));
@@ -889,14 +1090,19 @@ fn main() {
                 pps: vec![Vec::new(); 1 + o.styles.len()],
                 pps_cpu: vec![Vec::new(); 1 + o.styles.len()],
                 rebuilds: vec![0; 1 + o.styles.len()],
+                dem2d_rss: 0.0,
+                lammps_mb: vec![None; o.styles.len()],
             });
         }
     }
 
     // Agreement: forces of the first evaluation of the dense states (and
     // after one step, where the tangential springs have their first
-    // increment).
-    for c in cases.iter().filter(|c| c.kind == Kind::Dense) {
+    // increment), up to --agreement-max disks.
+    for c in cases
+        .iter()
+        .filter(|c| c.kind == Kind::Dense && c.n <= o.agreement_max)
+    {
         for &style in &o.styles {
             // (steps, damping ratio, spins of the state set to zero)
             let checks = [
@@ -945,7 +1151,7 @@ fn main() {
             }
         }
     }
-    let agree_path = o.out.with_file_name("lammps_agreement.csv");
+    let (runs_path, agree_path) = siblings(&o.out);
     fs::write(&agree_path, &agree).unwrap();
 
     // Timing: the engines alternate within each repeat.
@@ -955,7 +1161,8 @@ fn main() {
     );
     for rep in 0..o.repeats {
         for c in cases.iter_mut() {
-            let (secs, cpu, rb) = time_dem2d(&c.state, c.dt, c.steps, c.t_gas, o.skin);
+            let (secs, cpu, rb, rss) = time_dem2d(&c.state, c.dt, c.steps, c.t_gas, o.skin);
+            c.dem2d_rss = c.dem2d_rss.max(rss);
             let work = c.n as f64 * c.steps as f64;
             let pps = work / secs;
             c.pps[0].push(pps);
@@ -996,6 +1203,7 @@ fn main() {
                 c.pps[1 + si].push(lpps);
                 c.pps_cpu[1 + si].push(work / cpu);
                 c.rebuilds[1 + si] = builds;
+                c.lammps_mb[si] = lammps_mbytes(&log);
                 writeln!(
                     raw,
                     "{rep},{},{},{},lammps {},{secs:e},{cpu:e},{lpps:e},{:e},{builds}",
@@ -1015,7 +1223,7 @@ fn main() {
             }
         }
     }
-    fs::write(o.out.with_file_name("lammps_compare_runs.csv"), &raw).unwrap();
+    fs::write(&runs_path, &raw).unwrap();
 
     let mut csv = String::from("scene,n,steps,dt,repeats,dem2d_pps,dem2d_pps_cpu,dem2d_rebuilds");
     for s in &o.styles {
@@ -1079,10 +1287,41 @@ fn main() {
         println!("{line}");
     }
     fs::write(&o.out, &csv).unwrap();
+
+    println!("\nmemory per disk:");
+    for c in &cases {
+        let caps = Capacities::for_particles(c.n);
+        let bytes = Scene::size_bytes(&caps, &params(o.skin, ZETA)).unwrap();
+        let mut line = format!(
+            "{:>5} n={:>7}: dem2d scene {:.0} bytes (Scene::size_bytes, \
+             Capacities::for_particles",
+            c.kind.name(),
+            c.n,
+            bytes as f64 / c.n as f64,
+        );
+        // The resident growth says something only when the scene's buffer
+        // is mapped afresh (above the allocator's mmap threshold, at most
+        // 32 MiB in glibc); smaller ones reuse freed, resident heap pages.
+        if bytes > 64 << 20 {
+            write!(line, "; {:.0} resident", c.dem2d_rss / c.n as f64).unwrap();
+        }
+        line.push(')');
+        for (si, s) in o.styles.iter().enumerate() {
+            if let Some(mb) = c.lammps_mb[si] {
+                let per = mb * 1024.0 * 1024.0 / c.n as f64;
+                write!(line, " | LAMMPS {} {per:.0} bytes (its estimate)", s.name()).unwrap();
+            }
+        }
+        println!("{line}");
+    }
+    println!(
+        "peak resident memory of this process: {:.2} GiB",
+        memory_status("VmHWM:") / (1u64 << 30) as f64
+    );
     println!(
         "wrote {}, {} and {}",
         o.out.display(),
-        o.out.with_file_name("lammps_compare_runs.csv").display(),
+        runs_path.display(),
         agree_path.display()
     );
 }

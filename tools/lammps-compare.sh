@@ -13,6 +13,11 @@
 #
 # Arguments are passed to the example, e.g.
 #   tools/lammps-compare.sh --sizes 4000 --repeats 1      (a quick look)
+# With `--out DIR/NAME.csv` the other files follow the name (see the
+# example's doc comment) and the report goes to DIR/NAME.txt; the 10^6-disk
+# run of docs/PERFORMANCE.md is
+#   DEM2D_CORE=1 tools/lammps-compare.sh --sizes 1024000 --repeats 3 \
+#     --min-steps 200 --out docs/charts/lammps_compare_1m.csv
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,6 +34,11 @@ pin=()
 if command -v taskset >/dev/null; then
   pin=(taskset -c "${DEM2D_CORE:-0}")
 fi
-mkdir -p docs/charts target/lammps-compare
+out=docs/charts/lammps_compare.csv
+args=("$@")
+for ((i = 0; i + 1 < ${#args[@]}; i++)); do
+  [ "${args[i]}" = --out ] && out=${args[i + 1]}
+done
+mkdir -p "$(dirname "$out")" target/lammps-compare
 OMP_NUM_THREADS=1 "${pin[@]}" target/release/examples/lammps_compare "$@" \
-  | tee docs/charts/lammps_compare.txt
+  | tee "${out%.csv}.txt"
