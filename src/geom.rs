@@ -113,6 +113,17 @@ pub fn norm(x: Vec2) -> Real {
     sqrt(x.x * x.x + x.y * x.y)
 }
 
+/// Image shift `c` of a list, zero when the list is empty (a caller's
+/// "no shifts": every pair interior).
+#[inline]
+pub fn shift_at(shifts: &[Shift], c: usize) -> Shift {
+    if shifts.is_empty() {
+        [0, 0]
+    } else {
+        shifts[c]
+    }
+}
+
 /// `h * shift` for an integer image shift.
 #[inline(always)]
 pub fn shift_vec(h: &Mat2, n: Shift) -> Vec2 {

@@ -3,17 +3,14 @@
 //! fabric decomposition reproduces `Scene::stress`, and the void-ratio and
 //! coordination identities hold on its void cells.
 
-use dem2d::cell::Cell;
-use dem2d::contact::LinearCoulomb;
+mod common;
+
 use dem2d::fabric::{
     contact_fabric, contact_stress, stress_force_fabric, void_cell_fabric, void_cell_vectors,
     void_statistics,
 };
 use dem2d::geom::{Mat2, Real, Shift, Vec2};
 use dem2d::graph::{Assembly, Domain};
-use dem2d::integrate::Damping;
-use dem2d::protocol::*;
-use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
 use dem2d::voidcell::{self, Motion, Options};
 use std::sync::OnceLock;
 
@@ -32,65 +29,10 @@ struct Packing {
     void_ratio: Real,
 }
 
-fn law(mu: Real) -> ContactModel {
-    ContactModel::LinearCoulomb(LinearCoulomb {
-        kn: 1e5,
-        kt: 1e5,
-        mu,
-        damping_ratio: 0.1,
-    })
-}
-
 /// Frictionless compaction to p0 = 10 (dense), then friction 0.5 and
 /// equilibrium at the same pressure, as in `tests/protocol.rs`.
 fn build() -> Packing {
-    let n = 300;
-    let mut d = vec![0.0; n];
-    SizeDistribution::default().fill(1.0, 31, &mut d).unwrap();
-    let (side, m) = loose_square(&d, 0.98 * grid_fraction_limit(&d)).unwrap();
-    let mut slots = vec![0u32; m * m];
-    let mut x = vec![Vec2::zeros(); n];
-    place_on_grid(&d, side, m, 32, &mut slots, &mut x).unwrap();
-    let mut p = StepParams::new(law(0.0));
-    p.skin = 0.1;
-    let mut sc = Scene::new(
-        Capacities::for_particles(n),
-        p,
-        Cell::periodic_rect(side, side),
-    )
-    .unwrap();
-    for (xk, dk) in x.iter().zip(&d) {
-        sc.add_disk(&Disk::at_rest(*xk, 0.5 * dk, 1.0)).unwrap();
-    }
-    let dt = sc.default_time_step();
-    let p0 = 10.0;
-    let eq = Equilibrium::default();
-    let c = Compaction {
-        target: CompactionTarget::Pressure(p0),
-        max_rate: 0.2,
-        approach_rate: 3e-3,
-        taper: 0.05,
-        servo: Servo::default(),
-        equilibrium: Equilibrium {
-            unbalanced_ratio: 0.05,
-            stress_tolerance: 0.02,
-            ..eq
-        },
-        max_steps: 400_000,
-    };
-    assert!(compact(&mut sc, &c, dt, |_| {}).unwrap().converged);
-    let mut p = *sc.params();
-    p.model = law(0.5);
-    p.damping = Damping {
-        local: 0.7,
-        ..p.damping
-    };
-    sc.set_params(p).unwrap();
-    let eq = Equilibrium {
-        max_steps: 100_000,
-        ..eq
-    };
-    let r = hold_pressure(&mut sc, p0, &Servo::default(), &eq, dt, |_| {}).unwrap();
+    let (sc, _, r) = common::compacted_sample(300, 10.0, 0.5, (31, 32));
     assert!(r.converged, "{r:?}");
     let (pairs, shifts) = sc.pairs();
     Packing {

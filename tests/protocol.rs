@@ -2,12 +2,12 @@
 //! loading). Small assemblies keep these fast; the tolerances are the
 //! protocols' own criteria, which the tests hold them to.
 
-use dem2d::cell::Cell;
+mod common;
+
 use dem2d::contact::LinearCoulomb;
 use dem2d::geom::{Real, Vec2};
-use dem2d::integrate::Damping;
 use dem2d::protocol::*;
-use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
+use dem2d::scene::{ContactModel, Scene};
 
 #[test]
 fn size_distribution_has_the_seeds_range_and_weighted_median() {
@@ -69,63 +69,11 @@ fn placement_never_overlaps_in_the_periodic_cell() {
 }
 
 fn sample(n: usize, mu: Real) -> Scene<'static> {
-    let mut d = vec![0.0; n];
-    SizeDistribution::default().fill(1.0, 5, &mut d).unwrap();
-    let (side, m) = loose_square(&d, 0.98 * grid_fraction_limit(&d)).unwrap();
-    let mut slots = vec![0u32; m * m];
-    let mut x = vec![Vec2::zeros(); n];
-    place_on_grid(&d, side, m, 6, &mut slots, &mut x).unwrap();
-    let law = LinearCoulomb {
-        kn: 1e5,
-        kt: 1e5,
-        mu,
-        damping_ratio: 0.1,
-    };
-    let mut p = StepParams::new(ContactModel::LinearCoulomb(law));
-    p.skin = 0.1;
-    let mut sc = Scene::new(
-        Capacities::for_particles(n),
-        p,
-        Cell::periodic_rect(side, side),
-    )
-    .unwrap();
-    for (xk, dk) in x.iter().zip(&d) {
-        sc.add_disk(&Disk::at_rest(*xk, 0.5 * dk, 1.0)).unwrap();
-    }
-    sc
+    common::protocol_sample(n, mu, (5, 6))
 }
 
 fn compacted(n: usize, p0: Real) -> (Scene<'static>, Real, CompactionReport) {
-    let mut sc = sample(n, 0.0);
-    let dt = sc.default_time_step();
-    let eq = Equilibrium::default();
-    let c = Compaction {
-        target: CompactionTarget::Pressure(p0),
-        max_rate: 0.2,
-        approach_rate: 3e-3,
-        taper: 0.05,
-        servo: Servo::default(),
-        equilibrium: Equilibrium {
-            unbalanced_ratio: 0.05,
-            stress_tolerance: 0.02,
-            ..eq
-        },
-        max_steps: 400_000,
-    };
-    let first = compact(&mut sc, &c, dt, |_| {}).unwrap();
-    assert!(first.converged, "{first:?}");
-    let mut p = *sc.params();
-    p.damping = Damping {
-        local: 0.7,
-        ..p.damping
-    };
-    sc.set_params(p).unwrap();
-    let eq = Equilibrium {
-        max_steps: 100_000,
-        ..eq
-    };
-    let r = hold_pressure(&mut sc, p0, &Servo::default(), &eq, dt, |_| {}).unwrap();
-    (sc, dt, r)
+    common::compacted_sample(n, p0, 0.0, (5, 6))
 }
 
 #[test]

@@ -101,11 +101,7 @@ impl<'a> Contacts<'a> {
     /// Image shift of pair `c` (zero when `shifts` is empty).
     #[inline]
     pub fn shift(&self, c: usize) -> Shift {
-        if self.shifts.is_empty() {
-            [0, 0]
-        } else {
-            self.shifts[c]
-        }
+        crate::geom::shift_at(self.shifts, c)
     }
 
     /// Whether pair `c` is a contact (a non-zero force, or no forces given).

@@ -79,11 +79,7 @@ impl Assembly<'_> {
     /// Image shift of contact `c` (zero when `shifts` is empty).
     #[inline]
     pub fn shift(&self, c: usize) -> Shift {
-        if self.shifts.is_empty() {
-            [0, 0]
-        } else {
-            self.shifts[c]
-        }
+        crate::geom::shift_at(self.shifts, c)
     }
 }
 

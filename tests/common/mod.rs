@@ -80,3 +80,75 @@ pub fn gas(
     }
     sc
 }
+
+/// A loose periodic sample built by `dem2d::protocol`: `n` diameters of the
+/// seeds' distribution (D50 = 1, size seed `seeds.0`) placed on a jittered
+/// grid (seed `seeds.1`) at 0.98 of the grid's packing limit; linear law
+/// kn = kt = 1e5, damping ratio 0.1, friction `mu`, skin 0.1.
+pub fn protocol_sample(n: usize, mu: Real, seeds: (u64, u64)) -> Scene<'static> {
+    use dem2d::protocol::{grid_fraction_limit, loose_square, place_on_grid, SizeDistribution};
+    let mut d = vec![0.0; n];
+    SizeDistribution::default()
+        .fill(1.0, seeds.0, &mut d)
+        .unwrap();
+    let (side, m) = loose_square(&d, 0.98 * grid_fraction_limit(&d)).unwrap();
+    let mut slots = vec![0u32; m * m];
+    let mut x = vec![Vec2::zeros(); n];
+    place_on_grid(&d, side, m, seeds.1, &mut slots, &mut x).unwrap();
+    let mut p = StepParams::new(coulomb(1e5, 1e5, mu, 0.1));
+    p.skin = 0.1;
+    let mut sc = Scene::new(
+        Capacities::for_particles(n),
+        p,
+        Cell::periodic_rect(side, side),
+    )
+    .unwrap();
+    for (xk, dk) in x.iter().zip(&d) {
+        sc.add_disk(&Disk::at_rest(*xk, 0.5 * dk, 1.0)).unwrap();
+    }
+    sc
+}
+
+/// A [`protocol_sample`] compacted frictionless to the pressure `p0`, then
+/// given friction `mu` and local damping 0.7 and held at `p0` to the strict
+/// equilibrium criterion. Returns the scene, its time step and the report of
+/// the hold.
+pub fn compacted_sample(
+    n: usize,
+    p0: Real,
+    mu: Real,
+    seeds: (u64, u64),
+) -> (Scene<'static>, Real, dem2d::protocol::CompactionReport) {
+    use dem2d::protocol::*;
+    let mut sc = protocol_sample(n, 0.0, seeds);
+    let dt = sc.default_time_step();
+    let eq = Equilibrium::default();
+    let c = Compaction {
+        target: CompactionTarget::Pressure(p0),
+        max_rate: 0.2,
+        approach_rate: 3e-3,
+        taper: 0.05,
+        servo: Servo::default(),
+        equilibrium: Equilibrium {
+            unbalanced_ratio: 0.05,
+            stress_tolerance: 0.02,
+            ..eq
+        },
+        max_steps: 400_000,
+    };
+    let first = compact(&mut sc, &c, dt, |_| {}).unwrap();
+    assert!(first.converged, "{first:?}");
+    let mut p = *sc.params();
+    p.model = coulomb(1e5, 1e5, mu, 0.1);
+    p.damping = dem2d::integrate::Damping {
+        local: 0.7,
+        ..p.damping
+    };
+    sc.set_params(p).unwrap();
+    let eq = Equilibrium {
+        max_steps: 100_000,
+        ..eq
+    };
+    let r = hold_pressure(&mut sc, p0, &Servo::default(), &eq, dt, |_| {}).unwrap();
+    (sc, dt, r)
+}
