@@ -26,8 +26,9 @@ pub const CHECKPOINT_VERSION: u32 = 1;
 const ENDIAN: u32 = 0x0102_0304;
 const HEADER: usize = 8 + 4 + 4 + 5 * 8 + 5 * 8;
 
-/// FNV-1a, 64 bits.
-fn fnv1a(bytes: &[u8]) -> u64 {
+/// The FNV-1a 64-bit hash of `bytes`: the checksum that ends a scene
+/// checkpoint, for callers that wrap one in a file of their own.
+pub fn checkpoint_checksum(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes {
         h ^= *b as u64;
@@ -280,7 +281,7 @@ impl<'a> Scene<'a> {
             at: 0,
         };
         self.write_state(&mut w);
-        let sum = fnv1a(&out[..len - 8]);
+        let sum = checkpoint_checksum(&out[..len - 8]);
         out[len - 8..len].copy_from_slice(&sum.to_ne_bytes());
         Ok(len)
     }
@@ -297,7 +298,7 @@ impl<'a> Scene<'a> {
         }
         let body = &bytes[..bytes.len() - 8];
         let sum = u64::from_ne_bytes(bytes[bytes.len() - 8..].try_into().expect("8 bytes"));
-        if fnv1a(body) != sum {
+        if checkpoint_checksum(body) != sum {
             return Err(Status::InvalidArgument);
         }
         let mut r = Source { bytes: body, at: 8 };

@@ -25,7 +25,7 @@ mod measure;
 mod moduli;
 mod step;
 
-pub use checkpoint::{CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
+pub use checkpoint::{checkpoint_checksum, CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
 pub use config::{Capacities, ContactModel, StepParams};
 pub use measure::Momentum;
 pub use step::StepStats;

@@ -5,16 +5,10 @@
 use crate::experiment::Loading;
 use dem2d::geom::{Mat2, Real};
 use dem2d::protocol::{Biaxial, BiaxialRun, CompactionReport, IncrementRecord};
-use dem2d::scene::Scene;
+use dem2d::scene::{checkpoint_checksum as fnv1a, Scene};
 
 const MAGIC: &[u8; 8] = b"DEM2DRUN";
 const VERSION: u32 = 1;
-
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-        (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
-}
 
 struct W(Vec<u8>);
 
