@@ -39,6 +39,23 @@ pub fn pair_critical_step(kn: Real, kt: Real, zeta: Real, m_i: Real, m_j: Real) 
     dt
 }
 
+/// The two smallest masses of a set given by its inverse masses, smallest
+/// first (`Real::INFINITY` for each one missing): the pair that sets the
+/// pair critical step ([`pair_critical_step`]).
+pub fn two_smallest_masses(inv_mass: &[Real]) -> (Real, Real) {
+    let (mut m1, mut m2) = (Real::INFINITY, Real::INFINITY);
+    for &im in inv_mass {
+        let m = 1.0 / im;
+        if m < m1 {
+            m2 = m1;
+            m1 = m;
+        } else if m < m2 {
+            m2 = m;
+        }
+    }
+    (m1, m2)
+}
+
 /// Upper bound on the squared highest frequency of a packing (Gershgorin
 /// row sums of `M^-1/2 K M^-1/2`). `contacts` yields, per touching contact,
 /// `(i, j, n, rho_i, rho_j)`: particle indices (`j = None` for a wall), the

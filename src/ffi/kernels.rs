@@ -180,7 +180,7 @@ fn check_overlaps(
 ) -> Result<()> {
     for (p, &[i, j]) in pairs.iter().enumerate() {
         let (i, j) = (i as usize, j as usize);
-        let n = if shifts.is_empty() { [0, 0] } else { shifts[p] };
+        let n = crate::geom::shift_at(shifts, p);
         let (ri, rj) = (b.radius[i], b.radius[j]);
         let branch = b.x[j] + shift_vec(h, n) - b.x[i];
         let d2 = branch.x * branch.x + branch.y * branch.y;
@@ -678,16 +678,7 @@ pub unsafe extern "C" fn dem2d_critical_time_step(
         }
         positive(im)?;
         let (kn, kt) = m.stiffness();
-        let (mut m1, mut m2) = (Real::INFINITY, Real::INFINITY);
-        for &x in im {
-            let mass = 1.0 / x;
-            if mass < m1 {
-                m2 = m1;
-                m1 = mass;
-            } else if mass < m2 {
-                m2 = mass;
-            }
-        }
+        let (m1, m2) = crate::timestep::two_smallest_masses(im);
         *dst = pair_critical_step(kn, kt, m.damping_ratio(), m1, m2);
         Ok(())
     })
@@ -784,7 +775,7 @@ pub unsafe extern "C" fn dem2d_contact_stress(
             if f[0] == 0.0 && f[1] == 0.0 {
                 continue;
             }
-            let n = if shf.is_empty() { [0, 0] } else { shf[p] };
+            let n = crate::geom::shift_at(shf, p);
             let b = xs[j as usize] + shift_vec(&h, n) - xs[i as usize];
             let d = sqrt(b.norm_squared());
             if d == 0.0 {

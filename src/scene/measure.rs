@@ -102,16 +102,7 @@ impl<'a> Scene<'a> {
     pub fn critical_time_step(&self) -> Real {
         let (kn, kt) = self.params.model.stiffness();
         let zeta = self.params.model.damping_ratio();
-        let (mut m1, mut m2) = (Real::INFINITY, Real::INFINITY);
-        for &im in &self.s.stat.inv_mass[..self.n] {
-            let m = 1.0 / im;
-            if m < m1 {
-                m2 = m1;
-                m1 = m;
-            } else if m < m2 {
-                m2 = m;
-            }
-        }
+        let (m1, m2) = crate::timestep::two_smallest_masses(&self.s.stat.inv_mass[..self.n]);
         if m1.is_infinite() {
             return Real::INFINITY;
         }

@@ -209,12 +209,14 @@ impl Default for Compaction {
 }
 
 impl Default for Equilibrium {
+    /// The kernel's defaults ([`dem2d::protocol::Equilibrium`]).
     fn default() -> Self {
+        let e = dem2d::protocol::Equilibrium::default();
         Equilibrium {
-            unbalanced_ratio: 1e-3,
-            stress_tolerance: 5e-3,
-            min_steps: 20,
-            max_steps: 20_000,
+            unbalanced_ratio: e.unbalanced_ratio,
+            stress_tolerance: e.stress_tolerance,
+            min_steps: e.min_steps,
+            max_steps: e.max_steps,
         }
     }
 }
