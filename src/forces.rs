@@ -176,7 +176,7 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     Ok(st)
 }
 
-/// Pairs per chunk of the two-pass pair loop.
+/// Pairs per chunk of the three-pass pair loop.
 const CHUNK: usize = 32;
 const _: () = assert!(CHUNK.is_power_of_two());
 

@@ -354,7 +354,11 @@ impl<'a> Scene<'a> {
             }
             // Without damping only the kick weight reads the old
             // accelerations; at weight 0 (velocity Verlet, symplectic Euler)
-            // they are not streamed in again.
+            // they are not streamed in again. The skipped `vd += a * 0`
+            // leaves every bit of `vd` as it was except the sign of a drift
+            // velocity of exactly -0 (it stays -0 instead of becoming +0),
+            // which arises only from a velocity set to -0 or an acceleration
+            // that underflows to -0.
             let kick_acc = keep_acc && co.kick != 0.0;
             let grav = g != Vec2::zeros();
             if damp != Damping::NONE {
