@@ -3,7 +3,7 @@
 
 use super::directional::Anisotropy;
 use crate::geom::{finite2, outer, perp, shift_vec, sqrt, Mat2, Real, Shift, Vec2};
-use crate::graph::{Domain, MAX_SHIFT};
+use crate::graph::Domain;
 use crate::status::{Result, Status};
 
 /// Particle contacts with their forces, borrowed from the caller.
@@ -54,7 +54,7 @@ impl<'a> Contacts<'a> {
     /// `LengthMismatch` (shifts or forces of the wrong length),
     /// `NonFiniteInput`, `DegenerateCell` (`det h <= 0`), `IndexOutOfRange`,
     /// `InvalidArgument` (a shift in an open domain, a shift beyond
-    /// [`MAX_SHIFT`], a counted contact of zero length).
+    /// [`MAX_SHIFT`](crate::graph::MAX_SHIFT), a counted contact of zero length).
     pub fn validate(&self) -> Result<()> {
         let n_c = self.pairs.len();
         if !(self.shifts.is_empty() || self.shifts.len() == n_c)
@@ -76,17 +76,8 @@ impl<'a> Contacts<'a> {
             return Err(Status::NonFiniteInput);
         }
         let n_p = self.positions.len();
-        for (c, &[i, j]) in self.pairs.iter().enumerate() {
-            if i as usize >= n_p || j as usize >= n_p {
-                return Err(Status::IndexOutOfRange);
-            }
-            let s = self.shift(c);
-            if s[0].abs() > MAX_SHIFT || s[1].abs() > MAX_SHIFT {
-                return Err(Status::InvalidArgument);
-            }
-            if self.domain == Domain::Open && s != [0, 0] {
-                return Err(Status::InvalidArgument);
-            }
+        for (c, &pair) in self.pairs.iter().enumerate() {
+            crate::graph::check_contact(pair, self.shift(c), n_p, self.domain)?;
         }
         for c in 0..n_c {
             if let Some(br) = self.branch(c) {

@@ -2,7 +2,7 @@
 //! load, peel particles with fewer than two contacts (repeatedly), keep the
 //! largest connected component.
 
-use super::{ends, Assembly, Domain, GraphReport, MAX_SHIFT, NONE};
+use super::{ends, Assembly, Domain, GraphReport, NONE};
 use crate::arena::Arena;
 use crate::geom::{finite2, Real, Shift};
 use crate::status::{Result, Status};
@@ -130,16 +130,8 @@ pub(crate) fn validate(
         return Err(Status::NonFiniteInput);
     }
     for (c, &[i, j]) in asm.pairs.iter().enumerate() {
-        if i as usize >= n_p || j as usize >= n_p {
-            return Err(Status::IndexOutOfRange);
-        }
         let n = asm.shift(c);
-        if n[0].abs() > MAX_SHIFT || n[1].abs() > MAX_SHIFT {
-            return Err(Status::InvalidArgument);
-        }
-        if asm.domain == Domain::Open && n != [0, 0] {
-            return Err(Status::InvalidArgument);
-        }
+        super::check_contact([i, j], n, n_p, asm.domain)?;
         if i == j && n == [0, 0] {
             return Err(Status::SelfContact);
         }

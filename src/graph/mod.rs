@@ -24,7 +24,7 @@ pub(crate) use faces::Sum;
 
 use crate::arena::Arena;
 use crate::geom::{shift_vec, Mat2, Real, Shift, Vec2};
-use crate::status::Result;
+use crate::status::{Result, Status};
 
 /// "No value" marker for `u32` indices (a face, a cluster, a component).
 pub const NONE: u32 = u32::MAX;
@@ -74,6 +74,28 @@ pub struct Assembly<'a> {
 
 /// Largest accepted magnitude of an image-shift component.
 pub const MAX_SHIFT: i32 = 1 << 20;
+
+/// Checks one contact `[i, j]` with image shift `n` among `n_particles`
+/// particles of `domain`: `IndexOutOfRange` for an index beyond them,
+/// `InvalidArgument` for a shift component beyond [`MAX_SHIFT`] or a
+/// non-zero shift in an open domain.
+pub(crate) fn check_contact(
+    [i, j]: [u32; 2],
+    n: Shift,
+    n_particles: usize,
+    domain: Domain,
+) -> Result<()> {
+    if i as usize >= n_particles || j as usize >= n_particles {
+        return Err(Status::IndexOutOfRange);
+    }
+    if n[0].abs() > MAX_SHIFT || n[1].abs() > MAX_SHIFT {
+        return Err(Status::InvalidArgument);
+    }
+    if domain == Domain::Open && n != [0, 0] {
+        return Err(Status::InvalidArgument);
+    }
+    Ok(())
+}
 
 impl Assembly<'_> {
     /// Image shift of contact `c` (zero when `shifts` is empty).
