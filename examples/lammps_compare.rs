@@ -42,7 +42,8 @@
 //!   --particle-steps 3.2e7     particle-steps per timed run (steps = this / n,
 //!                              at least --min-steps)
 //!   --min-steps 500
-//!   --styles granular,hooke    LAMMPS pair styles to time (see below)
+//!   --styles granular,hooke    LAMMPS pair styles to time (see below;
+//!                              `none`: time dem2d alone)
 //!   --skin 0.1                 dem2d Verlet skin (D50 = 1)
 //!   --lammps-skin 0.1          LAMMPS `neighbor` skin
 //!   --work target/lammps-compare   data files, inputs, logs, cached states
@@ -156,7 +157,10 @@ fn opts() -> Opts {
             "--styles" => {
                 o.styles = val
                     .split(',')
-                    .map(|s| match s.trim() {
+                    .map(str::trim)
+                    // `none`: dem2d alone (agreement checks still run).
+                    .filter(|s| !s.is_empty() && *s != "none")
+                    .map(|s| match s {
                         "granular" => Style::Granular,
                         "hooke" => Style::Hooke,
                         other => panic!("unknown LAMMPS style {other}"),

@@ -93,6 +93,11 @@ enum dem2d_status
   DEM2D_STATUS_UNSUPPORTED = 21,
   // An iterative procedure hit its step cap before meeting its criterion.
   DEM2D_STATUS_NOT_CONVERGED = 22,
+  // A step would move a particle (or wall) further than the pair list's
+  // skin covers, even with a list built at the start of the step; the
+  // state is as it was before the step. Use a smaller time step or a
+  // larger skin.
+  DEM2D_STATUS_STEP_TOO_LARGE = 23,
 };
 #ifndef __cplusplus
 typedef int32_t dem2d_status;

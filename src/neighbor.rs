@@ -199,6 +199,18 @@ pub fn list_still_valid(f: &Mat2, r_max: Real, skin: Real, delta: Real, wall_shi
     slack >= 2.0 * delta && delta + wall_shift <= skin
 }
 
+/// The smallest skin for which a list built now passes
+/// [`list_still_valid`] after a step with cell map `f`, particle
+/// displacements beyond the affine map of at most `delta` and wall
+/// displacements of at most `wall_shift` (widened by a relative 1e-9 so that
+/// rounding does not undo it).
+pub fn skin_for_step(f: &Mat2, r_max: Real, delta: Real, wall_shift: Real) -> Real {
+    let (_, s_min) = singular_values(f);
+    let shrink = (1.0 - s_min).max(0.0) * 2.0 * r_max;
+    let s = ((2.0 * delta + shrink) / s_min).max(delta + wall_shift);
+    s * (1.0 + 1e-9)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -212,6 +224,22 @@ mod tests {
         assert_eq!(s, [[0, 0], [0, 1], [-1, -1], [1, 0]]);
         assert_eq!(find_pair(&p, 3, 1), Some(2));
         assert_eq!(find_pair(&p, 2, 3), None);
+    }
+
+    #[test]
+    fn the_skin_for_a_step_passes_the_criterion() {
+        for (f, r_max, delta, wall) in [
+            (Mat2::identity(), 0.7, 1e-3, 0.0),
+            (Mat2::identity(), 0.7, 0.0, 0.0),
+            (Mat2::new(0.99, 0.01, 0.0, 1.02), 0.7, 3e-2, 0.0),
+            (Mat2::new(1.0, 0.0, 0.0, 0.999), 0.5, 1e-4, 0.2),
+        ] {
+            let s = skin_for_step(&f, r_max, delta, wall);
+            assert!(list_still_valid(&f, r_max, s, delta, wall));
+            // And hardly more than needed.
+            let less = s * (1.0 - 1e-6);
+            assert!(s == 0.0 || !list_still_valid(&f, r_max, less, delta, wall));
+        }
     }
 
     #[test]

@@ -62,6 +62,11 @@ pub enum Status {
     Unsupported = 21,
     /// An iterative procedure hit its step cap before meeting its criterion.
     NotConverged = 22,
+    /// A step would move a particle (or wall) further than the pair list's
+    /// skin covers, even with a list built at the start of the step; the
+    /// state is as it was before the step. Use a smaller time step or a
+    /// larger skin.
+    StepTooLarge = 23,
 }
 
 /// The crate's result type.
@@ -69,7 +74,7 @@ pub type Result<T> = core::result::Result<T, Status>;
 
 impl Status {
     /// Every status, in numeric order.
-    pub const ALL: [Status; 23] = [
+    pub const ALL: [Status; 24] = [
         Status::Ok,
         Status::NullPointer,
         Status::InvalidArgument,
@@ -93,6 +98,7 @@ impl Status {
         Status::Panic,
         Status::Unsupported,
         Status::NotConverged,
+        Status::StepTooLarge,
     ];
 
     /// Converts a raw integer (from C) into a status, if it names one.
@@ -126,6 +132,7 @@ impl Status {
             Status::Panic => "internal panic caught at the C boundary",
             Status::Unsupported => "not supported by this build",
             Status::NotConverged => "step cap reached before the criterion was met",
+            Status::StepTooLarge => "step moves particles beyond the skin (state restored)",
         }
     }
 }

@@ -118,20 +118,30 @@ fn failed_step_leaves_the_state_bit_identical() {
         )
     };
     // Send one disk onto a neighbour so fast that one step overlaps them
+    // beyond the limit: first further than the skin covers (refused before
+    // it moves anything), then, with a skin that covers it, into an overlap
     // beyond the limit.
     let dt = sc.default_time_step();
     let (pairs, shifts) = sc.pairs();
     let q = shifts.iter().position(|s| *s == [0, 0]).unwrap();
     let (i, j) = (pairs[q][0] as usize, pairs[q][1] as usize);
     let b = sc.positions()[j] - sc.positions()[i];
-    sc.set_motion(i, b / dt, 0.0).unwrap();
-    // Changing a velocity makes the stored forces stale; `step` would first
-    // re-evaluate them as a transaction of its own. Do it here so the
-    // snapshot is of the state the failing step starts from.
-    sc.compute_forces().unwrap();
-    let before = snapshot(&sc);
-    assert_eq!(sc.step(dt).unwrap_err(), Status::OverlapTooLarge);
-    assert!(before == snapshot(&sc));
+    for (skin, travel, status) in [
+        (0.1, 1.0, Status::StepTooLarge),
+        (0.7, 0.3, Status::OverlapTooLarge),
+    ] {
+        let mut p = *sc.params();
+        p.skin = skin;
+        sc.set_params(p).unwrap();
+        sc.set_motion(i, b * (travel / b.norm() / dt), 0.0).unwrap();
+        // Changing a velocity makes the stored forces stale; `step` would
+        // first re-evaluate them as a transaction of its own. Do it here so
+        // the snapshot is of the state the failing step starts from.
+        sc.compute_forces().unwrap();
+        let before = snapshot(&sc);
+        assert_eq!(sc.step(dt).unwrap_err(), status);
+        assert!(before == snapshot(&sc));
+    }
     sc.set_motion(i, Vec2::zeros(), 0.0).unwrap();
     // A NaN step is refused up front.
     assert_eq!(sc.step(Real::NAN).unwrap_err(), Status::NonFiniteInput);
@@ -143,7 +153,10 @@ fn failed_step_leaves_the_state_bit_identical() {
     let before = snapshot(&sc);
     let e = sc.step(1e300).unwrap_err();
     assert!(
-        matches!(e, Status::NonFiniteState | Status::OverlapTooLarge),
+        matches!(
+            e,
+            Status::NonFiniteState | Status::OverlapTooLarge | Status::StepTooLarge
+        ),
         "{e:?}"
     );
     assert!(before == snapshot(&sc));

@@ -25,7 +25,9 @@ fn oscillator(integrator: Integrator) -> (Scene<'static>, Real) {
         Cell::open_box(-2.0, -2.0, 2.0, 2.0),
     );
     let mut p = *sc.params();
-    p.skin = 0.05;
+    // Near the critical step the disk swings across the gap in one step
+    // (about 0.07 at 0.98 of it); the skin covers such steps.
+    p.skin = 0.3;
     p.integrator = integrator;
     p.max_overlap_fraction = 0.7;
     sc.set_params(p).unwrap();
@@ -115,7 +117,9 @@ fn oscillator_stable_below_two_over_omega_and_caught_above() {
             assert!(
                 matches!(
                     r,
-                    Err(Status::OverlapTooLarge) | Err(Status::NonFiniteState)
+                    Err(Status::OverlapTooLarge)
+                        | Err(Status::NonFiniteState)
+                        | Err(Status::StepTooLarge)
                 ),
                 "{integ:?} at {frac} x critical: {r:?}"
             );

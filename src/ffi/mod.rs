@@ -95,6 +95,7 @@ pub extern "C" fn dem2d_status_str(status: i32) -> *const core::ffi::c_char {
         Panic => "internal panic caught at the C boundary",
         Unsupported => "not supported by this build",
         NotConverged => "step cap reached before the criterion was met",
+        StepTooLarge => "step moves particles beyond the skin (state restored)",
     );
     p as *const core::ffi::c_char
 }

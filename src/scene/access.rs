@@ -15,7 +15,8 @@ impl Scene<'_> {
     /// Multiplies every particle's velocity by `factor` (spins untouched), as
     /// a thermostat's rescale does (LAMMPS `fix temp/rescale`). The forces
     /// of the current state are kept: the rescale acts between steps like an
-    /// impulse, and the next force evaluation sees the new velocities.
+    /// impulse, and the next force evaluation sees the new velocities. The
+    /// speed bound of the pair list's rebuild test is scaled too.
     ///
     /// Errors: `NonFiniteInput` for a non-finite factor, `InvalidArgument`
     /// for a negative one; nothing is changed then.
@@ -29,6 +30,9 @@ impl Scene<'_> {
         for v in &mut self.s.cur.v[..self.n] {
             *v *= factor;
         }
+        // The pair list's rebuild test bounds the next step's displacements
+        // by the largest speed: it scales with the velocities.
+        self.v_max *= factor;
         Ok(())
     }
 }

@@ -7,7 +7,9 @@ use crate::contact::ContactLaw;
 use crate::forces::{pair_forces_listed, wall_forces, Bodies, ForceStats, Frame};
 use crate::geom::{inverse, norm, singular_values, Mat2, Real, Vec2};
 use crate::integrate::Damping;
-use crate::neighbor::{build_pairs, build_wall_pairs, list_still_valid, sort_by_bin};
+use crate::neighbor::{
+    build_pairs, build_wall_pairs, list_still_valid, skin_for_step, sort_by_bin,
+};
 use crate::scene::ContactModel;
 use crate::status::{Result, Status};
 
@@ -38,7 +40,11 @@ pub struct StepStats {
 
 impl<'a> Scene<'a> {
     /// Advances the scene by `dt` (time). On any error the committed state is
-    /// unchanged.
+    /// unchanged. Errors: `NonFiniteInput` or `InvalidArgument` for a bad
+    /// `dt`; `DegenerateCell`; `CapacityExceeded` when a pair list outgrows
+    /// its capacity; `StepTooLarge` when the step would move a particle
+    /// further than the skin covers (half the skin, less what a compression
+    /// of the cell takes); `OverlapTooLarge` and `NonFiniteState` for an unstable step.
     ///
     /// The first step after a change of particles, walls, motion or
     /// parameters first evaluates the forces of the current state
@@ -98,9 +104,28 @@ impl<'a> Scene<'a> {
                 self.wall_shift + dt * vw_max,
             )
         };
+        // A list built now must hold every contact this step can make. A
+        // step whose own displacement bound needs more than the set skin is
+        // refused; with skin 0 (a list for every step) the list is built
+        // with the skin the step needs.
+        let mut list_skin = p.skin;
+        if rebuild {
+            let need = skin_for_step(
+                &m,
+                self.r_max,
+                dt * (self.v_max + c_pre * dt * self.a_max),
+                dt * vw_max,
+            );
+            if need > list_skin {
+                if list_skin > 0.0 {
+                    return Err(Status::StepTooLarge);
+                }
+                list_skin = need;
+            }
+        }
         let hl = p.model.history_len();
         if rebuild {
-            self.rebuild_into_next()?;
+            self.rebuild_into_next(list_skin)?;
         } else {
             // Pair histories are read from the committed buffer by the force
             // loop itself; only the few wall histories are copied.
@@ -420,19 +445,19 @@ impl<'a> Scene<'a> {
         self.a_max = crate::geom::sqrt(a_max);
         self.wall_shift = wall_shift;
         self.forces_valid = true;
-        self.list_valid = true;
+        // A list of skin 0 widened for this step is rebuilt at the next.
+        self.list_valid = list_skin == p.skin;
         self.last = st;
         Ok(st)
     }
 
     /// Wraps, re-orders and lists the committed state into the next
-    /// buffers: `stat_nxt` (with `x_ref` = wrapped positions in the new
-    /// order), `list_nxt`, `wpairs_nxt` and the transferred histories in
+    /// buffers, with listing distance `r_i + r_j + skin`: `stat_nxt` (with
+    /// `x_ref` = wrapped positions in the new order), `list_nxt`, `wpairs_nxt` and the transferred histories in
     /// `vals_nxt`. `scratch.perm[new] = old`.
-    fn rebuild_into_next(&mut self) -> Result<()> {
+    fn rebuild_into_next(&mut self, skin: Real) -> Result<()> {
         let n = self.n;
         let cell = self.cell;
-        let skin = self.params.skin;
         let hl = self.params.model.history_len();
         let model = self.params.model;
         let h_inv = inverse(&cell.h).ok_or(Status::DegenerateCell)?;

@@ -87,7 +87,9 @@ fn oscillator(integ: Integrator, x0: Real) -> Result<(Scene<'static>, Real), Str
         kn: KN_OSC,
         damping_ratio: 0.0,
     }));
-    p.skin = 0.05;
+    // Near the critical step the disk swings across its gap in one step;
+    // the skin covers such steps (a step beyond it is refused).
+    p.skin = 0.3;
     p.integrator = integ;
     // The overlap limit (0.7 r = 0.35) is reached before a contact can open
     // (the preload is 0.2 and the other side then overlaps 0.35 + 0.15):
