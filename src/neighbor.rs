@@ -50,7 +50,8 @@ pub fn sort_by_bin(
 /// [`sort_by_bin`] (`starts` is its `counts`). Returns the number of pairs,
 /// or [`Status::CapacityExceeded`] when `pairs` is too short.
 ///
-/// Each particle scans the full 3x3 stencil and keeps the partners with a
+/// Each particle scans the full 3x3 stencil (each row's bins as one index
+/// range where no image shift splits it) and keeps the partners with a
 /// larger index, so the list comes out sorted by `(i, j)` without a global
 /// sort (each particle's few partners are insertion-sorted). A periodic grid
 /// has at least three bins per direction, so the stencil bins are distinct
@@ -80,36 +81,58 @@ pub fn build_pairs(
             if k0 == k1 {
                 continue;
             }
-            // The stencil of this bin, once for all its particles: the
-            // neighbour bins' ranges, image shifts and shift vectors.
+            // The stencil of this bin, once for all its particles: in each
+            // of the three rows, the runs of neighbour bins with the same
+            // image shift, whose particles are contiguous (bins are ordered
+            // row by row), as index ranges with their shift vectors.
             let mut stencil = [(0usize, 0usize, [0i32; 2], Vec2::zeros()); 9];
             let mut ns = 0;
             for oy in -1i64..=1 {
-                for ox in -1i64..=1 {
-                    let (mut cx, mut cy) = (bx + ox, by + oy);
-                    let mut sh = [0i32; 2];
-                    if periodic {
-                        if cx < 0 {
-                            cx += nx;
-                            sh[0] = -1;
-                        } else if cx >= nx {
-                            cx -= nx;
-                            sh[0] = 1;
-                        }
-                        if cy < 0 {
-                            cy += ny;
-                            sh[1] = -1;
-                        } else if cy >= ny {
-                            cy -= ny;
-                            sh[1] = 1;
-                        }
-                    } else if cx < 0 || cx >= nx || cy < 0 || cy >= ny {
-                        continue;
+                let mut cy = by + oy;
+                let mut sy = 0;
+                if periodic {
+                    if cy < 0 {
+                        cy += ny;
+                        sy = -1;
+                    } else if cy >= ny {
+                        cy -= ny;
+                        sy = 1;
                     }
-                    let c = (cy * nx + cx) as usize;
-                    let (l0, l1) = (starts[c] as usize, (starts[c + 1] as usize).min(n));
+                } else if cy < 0 || cy >= ny {
+                    continue;
+                }
+                let row = cy * nx;
+                // Columns bx-1..=bx+1 as runs (first column, last column,
+                // x shift): the wrapped ends of a periodic row are runs of
+                // their own.
+                let mut runs = [(0i64, 0i64, 0i32); 3];
+                let mut nr = 0;
+                let (mut lo, mut hi) = (bx - 1, bx + 1);
+                if bx == 0 {
+                    if periodic {
+                        runs[nr] = (nx - 1, nx - 1, -1);
+                        nr += 1;
+                    }
+                    lo = 0;
+                }
+                let wrap_right = bx + 1 >= nx;
+                if wrap_right {
+                    hi = nx - 1;
+                }
+                runs[nr] = (lo, hi, 0);
+                nr += 1;
+                if wrap_right && periodic {
+                    runs[nr] = (0, 0, 1);
+                    nr += 1;
+                }
+                for &(c0, c1, sx) in &runs[..nr] {
+                    let (l0, l1) = (
+                        starts[(row + c0) as usize] as usize,
+                        (starts[(row + c1) as usize + 1] as usize).min(n),
+                    );
                     // Only partners with a larger index are kept.
                     if l1 > k0 + 1 {
+                        let sh = [sx, sy];
                         stencil[ns] = (l0, l1, sh, shift_vec(h, sh));
                         ns += 1;
                     }
@@ -122,15 +145,18 @@ pub fn build_pairs(
                     for l in l0.max(k + 1)..l1 {
                         let d = x[l] + sv - xk;
                         let reach = rk + radius[l] + skin;
-                        if d.norm_squared() < reach * reach {
-                            if np == cap {
-                                return Err(Status::CapacityExceeded);
-                            }
+                        // Written always, kept when in reach: whether a
+                        // candidate is in reach is not predictable, so it
+                        // is not a branch.
+                        if np < cap {
                             pairs[np] = [k as u32, l as u32];
                             shifts[np] = sh;
-                            np += 1;
                         }
+                        np += (d.norm_squared() < reach * reach) as usize;
                     }
+                }
+                if np > cap {
+                    return Err(Status::CapacityExceeded);
                 }
                 sort_pairs(&mut pairs[first..np], &mut shifts[first..np]);
             }
