@@ -39,8 +39,9 @@ static void configure(struct dem2d_scene_config *cfg) {
     cfg->skin = 0.1;
 }
 
-/* Fills a scene with the assembly and runs it; positions into xy. */
-static int run(struct dem2d_scene *s, double xy[2 * N]) {
+/* Fills a scene with the assembly and runs it, step by step or (`many`)
+ * in one dem2d_scene_run call; positions into xy. */
+static int run(struct dem2d_scene *s, int many, double xy[2 * N]) {
     const double shear[4] = {0.0, 0.05, 0.0, 0.0};
     int k;
     seed = 99;
@@ -60,10 +61,21 @@ static int run(struct dem2d_scene *s, double xy[2 * N]) {
     CHECK(dem2d_scene_critical_time_step(s, &dt));
     dt *= 0.1;
     size_t contacts = 0;
-    for (k = 0; k < STEPS; ++k) {
+    if (many) {
         struct dem2d_step_stats st;
-        CHECK(dem2d_scene_step(s, dt, &st));
+        size_t done = 0;
+        CHECK(dem2d_scene_run(s, dt, STEPS, &done, &st));
+        if (done != STEPS) {
+            fprintf(stderr, "run: %zu of %d steps\n", done, STEPS);
+            return 1;
+        }
         contacts = st.contacts;
+    } else {
+        for (k = 0; k < STEPS; ++k) {
+            struct dem2d_step_stats st;
+            CHECK(dem2d_scene_step(s, dt, &st));
+            contacts = st.contacts;
+        }
     }
     if (contacts == 0) {
         fprintf(stderr, "no contacts at the end\n");
@@ -250,9 +262,10 @@ int main(void) {
     double xy_heap[2 * N], xy_caller[2 * N];
     struct dem2d_scene *a = NULL;
     CHECK(dem2d_scene_new(&cfg, &a));
-    if (run(a, xy_heap)) return 1;
+    if (run(a, 0, xy_heap)) return 1;
 
-    /* The same scene in caller memory. */
+    /* The same scene in caller memory, its steps taken in one call: the
+     * same bits. */
     size_t bytes = 0;
     CHECK(dem2d_scene_size_bytes(&cfg, &bytes));
     uint64_t *mem = calloc(bytes / 8 + 2, 8);
@@ -265,9 +278,9 @@ int main(void) {
     size_t len = 0;
     EXPECT(dem2d_scene_len((struct dem2d_scene *)mem, &len), DEM2D_STATUS_INVALID_HANDLE);
     CHECK(dem2d_scene_init_in(&cfg, mem, bytes, &b));
-    if (run(b, xy_caller)) return 1;
+    if (run(b, 1, xy_caller)) return 1;
     if (memcmp(xy_heap, xy_caller, sizeof xy_heap) != 0) {
-        fprintf(stderr, "library and caller memory runs differ\n");
+        fprintf(stderr, "library memory stepped and caller memory run differ\n");
         return 1;
     }
 
@@ -286,6 +299,12 @@ int main(void) {
     EXPECT(dem2d_scene_get_spins(b, xy_caller, N + 1), DEM2D_STATUS_LENGTH_MISMATCH);
     EXPECT(dem2d_scene_add_disk(b, 1.0, 1.0, 0.5, 1.0, NULL), DEM2D_STATUS_CAPACITY_EXCEEDED);
     EXPECT(dem2d_scene_step(b, NAN, NULL), DEM2D_STATUS_NON_FINITE_INPUT);
+    {
+        size_t done = 7;
+        EXPECT(dem2d_scene_run(b, NAN, 3, &done, NULL), DEM2D_STATUS_NON_FINITE_INPUT);
+        if (done != 0) return 1;
+        EXPECT(dem2d_scene_run(NULL, 1e-3, 3, &done, NULL), DEM2D_STATUS_NULL_POINTER);
+    }
     if (memcmp(keep, xy_caller, sizeof keep) != 0) return 1;
     double h[4];
     CHECK(dem2d_scene_get_cell(b, h));

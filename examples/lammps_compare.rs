@@ -928,11 +928,16 @@ fn time_dem2d(
     let mut rebuilds = 0;
     let cpu = cpu_seconds();
     let t = Instant::now();
-    for k in 1..=steps {
-        let st = sc.step(dt).unwrap();
-        rebuilds += st.rebuilt as u64;
+    // In runs of RESCALE_EVERY steps (`Scene::run`: statistics of the last
+    // step only, as LAMMPS prints thermo output at the end of a run), the
+    // gas rescaled after each.
+    let mut done = 0;
+    while done < steps {
+        let k = RESCALE_EVERY.min(steps - done);
+        rebuilds += sc.run(dt, k as usize).unwrap().rebuilds as u64;
+        done += k;
         if let Some(tg) = t_gas {
-            if k % RESCALE_EVERY == 0 {
+            if done % RESCALE_EVERY == 0 {
                 rescale(&mut sc, tg);
             }
         }

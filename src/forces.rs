@@ -123,7 +123,7 @@ pub fn pair_forces<L: ContactLaw>(
         torque,
         mag2: &mut [],
     };
-    pair_loop::<L, false, false>(law, b, fr, io)
+    pair_loop::<L, false, false, true>(law, b, fr, io)
 }
 
 /// The pair loop of a scene step: pair constants
@@ -133,7 +133,8 @@ pub fn pair_forces<L: ContactLaw>(
 /// otherwise from `hist` itself. `mag2` is scratch of at least one value per
 /// pair: the loop stores the squared force of each touching contact there
 /// and takes their roots in a separate pass
-/// ([`crate::geom::sum_of_roots`]), off the loop's critical path.
+/// ([`crate::geom::sum_of_roots`]), off the loop's critical path. Without
+/// `stats` neither is done and `force_sum` is 0.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces_listed<L: ContactLaw>(
     law: &L,
@@ -148,6 +149,7 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     force: &mut [Vec2],
     torque: &mut [Real],
     mag2: &mut [Real],
+    stats: bool,
 ) -> Result<ForceStats> {
     if consts.len() < pairs.len() || mag2.len() < pairs.len() {
         return Err(Status::LengthMismatch);
@@ -163,16 +165,20 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
         torque,
         mag2,
     };
-    let mut st = match hist_old {
-        Some(old) => {
-            if old.len() < pairs.len() * L::HISTORY {
-                return Err(Status::LengthMismatch);
-            }
-            pair_loop::<L, true, true>(law, b, fr, io)?
+    if let Some(old) = hist_old {
+        if old.len() < pairs.len() * L::HISTORY {
+            return Err(Status::LengthMismatch);
         }
-        None => pair_loop::<L, false, true>(law, b, fr, io)?,
+    }
+    let mut st = match (hist_old.is_some(), stats) {
+        (true, true) => pair_loop::<L, true, true, true>(law, b, fr, io)?,
+        (true, false) => pair_loop::<L, true, true, false>(law, b, fr, io)?,
+        (false, true) => pair_loop::<L, false, true, true>(law, b, fr, io)?,
+        (false, false) => pair_loop::<L, false, true, false>(law, b, fr, io)?,
     };
-    st.force_sum = crate::geom::sum_of_roots(&mag2[..st.contacts]);
+    if stats {
+        st.force_sum = crate::geom::sum_of_roots(&mag2[..st.contacts]);
+    }
     Ok(st)
 }
 
@@ -225,7 +231,8 @@ struct PairIo<'a, 'b> {
 /// otherwise from `hist` itself. With `SCENE` the pair constants come from
 /// `consts` and the squared contact forces go to `mag2` (the caller sums
 /// their roots); otherwise the law computes the constants and the loop sums
-/// the force magnitudes itself.
+/// the force magnitudes itself. Without `STATS` (scene only) no force
+/// magnitude is recorded or summed.
 ///
 /// Every array is cut to the length the loop indexes and every pair index
 /// is checked against the body count, so the compiler drops the per-access
@@ -235,7 +242,7 @@ struct PairIo<'a, 'b> {
 /// self-image pair, handled apart), which performs exactly the same
 /// operations in the same order as updating the arrays pair by pair.
 #[inline(always)]
-fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
+fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const STATS: bool>(
     law: &L,
     b: &Bodies,
     fr: &Frame,
@@ -484,11 +491,13 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
                     torque[j] -= rho_j * c.tangential;
                 }
             }
-            let m2 = c.normal * c.normal + c.tangential * c.tangential;
-            if SCENE {
-                mag2[st.contacts] = m2;
-            } else {
-                st.force_sum += sqrt(m2);
+            if STATS {
+                let m2 = c.normal * c.normal + c.tangential * c.tangential;
+                if SCENE {
+                    mag2[st.contacts] = m2;
+                } else {
+                    st.force_sum += sqrt(m2);
+                }
             }
             st.contacts += 1;
         }

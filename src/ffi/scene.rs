@@ -492,6 +492,55 @@ pub unsafe extern "C" fn dem2d_scene_step(
     })
 }
 
+/// Advances the scene by up to `steps` steps of `dt` in one call, each a
+/// transaction as in `dem2d_scene_step`, and stops at the first step that
+/// fails (see the Rust `Scene::run`). Only the last step computes the
+/// statistics that cost a pass of their own (kinetic energies, unbalanced
+/// and mean contact force); the state is bit for bit that of the same
+/// steps taken one by one. `done` (may be NULL) receives the number of
+/// steps that succeeded, on success and also when a step fails (the scene
+/// is then as after those steps); `stats` (may be NULL) receives the last
+/// step's statistics on success only.
+///
+/// Handle calls: the scene stays owned by whoever created it; every other
+/// pointer is borrowed for the call only. A NULL scene gives
+/// `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+/// `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
+/// scene; distinct scenes may be used from distinct threads.
+///
+/// # Safety
+/// Every non-NULL pointer must be valid for the reads and writes this
+/// documentation describes, for the duration of the call; a scene pointer
+/// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+#[no_mangle]
+pub unsafe extern "C" fn dem2d_scene_run(
+    scene: *mut dem2d_scene,
+    dt: f64,
+    steps: usize,
+    done: *mut usize,
+    stats: *mut dem2d_step_stats,
+) -> Status {
+    guard(|| {
+        // SAFETY: handle contract.
+        let s = unsafe { handle(scene)? };
+        let r = s.run(dt, steps);
+        if !done.is_null() {
+            let k = match r {
+                Ok(r) => r.steps,
+                Err(e) => e.done,
+            };
+            // SAFETY: non-null, borrowed for the call.
+            unsafe { *done = k };
+        }
+        let r = r.map_err(|e| e.status)?;
+        if !stats.is_null() {
+            // SAFETY: non-null, borrowed for the call.
+            unsafe { *stats = r.last.into() };
+        }
+        Ok(())
+    })
+}
+
 /// The pair critical time step of the scene (two smallest masses), into
 /// `*dt`.
 ///

@@ -28,7 +28,7 @@ mod step;
 pub use checkpoint::{checkpoint_checksum, CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
 pub use config::{Capacities, ContactModel, StepParams};
 pub use measure::Momentum;
-pub use step::StepStats;
+pub use step::{RunError, RunStats, StepStats};
 
 use crate::arena::Arena;
 use crate::cell::Cell;

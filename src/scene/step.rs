@@ -38,6 +38,27 @@ pub struct StepStats {
     pub rebuilt: bool,
 }
 
+/// What [`Scene::run`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunStats {
+    /// Steps taken (all that were asked for).
+    pub steps: usize,
+    /// Steps that rebuilt the pair list.
+    pub rebuilds: usize,
+    /// The last step's statistics (all zero when no step was taken and
+    /// none before).
+    pub last: StepStats,
+}
+
+/// Why [`Scene::run`] stopped early.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunError {
+    /// Steps that succeeded before the failing one.
+    pub done: usize,
+    /// Why the next step failed (the scene is as after step `done`).
+    pub status: Status,
+}
+
 impl<'a> Scene<'a> {
     /// Advances the scene by `dt` (time). On any error the committed state is
     /// unchanged. Errors: `NonFiniteInput` or `InvalidArgument` for a bad
@@ -59,18 +80,55 @@ impl<'a> Scene<'a> {
             return Err(Status::InvalidArgument);
         }
         if !self.forces_valid {
-            self.transact(0.0)?;
+            self.transact(0.0, true)?;
         }
-        self.transact(dt)
+        self.transact(dt, true)
+    }
+
+    /// Advances the scene by up to `steps` steps of `dt`, each a transaction
+    /// of its own as in [`Scene::step`], and stops at the first step that
+    /// fails: the scene is then at the end of the last step that succeeded.
+    ///
+    /// Only the last step computes the statistics that cost a pass of their
+    /// own (kinetic energies, the unbalanced and the mean contact force:
+    /// [`Scene::last_stats`] is that step's); the steps before it compute
+    /// what stepping needs (the pair list's bounds, the overlap limit, the
+    /// finite-state check). A run gives the same state, bit for bit, as the
+    /// same steps taken one by one.
+    ///
+    /// Errors: as [`Scene::step`], with the number of steps that succeeded.
+    pub fn run(&mut self, dt: Real, steps: usize) -> core::result::Result<RunStats, RunError> {
+        let fail = |done, status| RunError { done, status };
+        if !dt.is_finite() {
+            return Err(fail(0, Status::NonFiniteInput));
+        }
+        if dt <= 0.0 {
+            return Err(fail(0, Status::InvalidArgument));
+        }
+        if steps > 0 && !self.forces_valid {
+            self.transact(0.0, true).map_err(|e| fail(0, e))?;
+        }
+        let mut rebuilds = 0;
+        for k in 0..steps {
+            let st = self.transact(dt, k + 1 == steps).map_err(|e| fail(k, e))?;
+            rebuilds += st.rebuilt as usize;
+        }
+        Ok(RunStats {
+            steps,
+            rebuilds,
+            last: self.last,
+        })
     }
 
     /// Evaluates the forces of the current state without moving anything
     /// (a step of zero length).
     pub fn compute_forces(&mut self) -> Result<StepStats> {
-        self.transact(0.0)
+        self.transact(0.0, true)
     }
 
-    fn transact(&mut self, dt: Real) -> Result<StepStats> {
+    /// One step; without `stats` the statistics of [`Scene::run`]'s
+    /// intermediate steps are skipped (they read 0).
+    fn transact(&mut self, dt: Real, stats: bool) -> Result<StepStats> {
         let p = self.params;
         let co = p.integrator.coefficients();
         let c_pre = co.pre;
@@ -286,6 +344,7 @@ impl<'a> Scene<'a> {
                     f_tmp.0,
                     f_tmp.1,
                     &mut s.scratch.mag2[..],
+                    stats,
                 )?
             };
         }
@@ -330,15 +389,17 @@ impl<'a> Scene<'a> {
             // adding a zero changes no bit of a contact-force sum (such sums
             // start at +0 and never become -0), and so is skipped.
             macro_rules! kick {
-                ($damped:expr, $acc:expr, $grav:expr) => {
+                ($damped:expr, $acc:expr, $grav:expr, $stats:expr) => {
                     for k in 0..n {
                         let im = ims[k];
                         let ii = iis[k];
                         let mass = masses[k];
                         let inertia = inertias[k];
                         let f = if $grav { df[k] + g * mass } else { df[k] };
-                        // Its root is summed after the loop.
-                        mag2[k] = f.x * f.x + f.y * f.y + 0.0;
+                        if $stats {
+                            // Its root is summed after the loop.
+                            mag2[k] = f.x * f.x + f.y * f.y + 0.0;
+                        }
                         let mut vd = dv[k];
                         let mut wd = dw[k];
                         let (mut ve, mut we) = (vd, wd);
@@ -369,8 +430,10 @@ impl<'a> Scene<'a> {
                         dv[k] = v;
                         dw[k] = w;
                         let v2 = v.x * v.x + v.y * v.y;
-                        ke_t += 0.5 * mass * v2;
-                        ke_r += 0.5 * inertia * w * w;
+                        if $stats {
+                            ke_t += 0.5 * mass * v2;
+                            ke_r += 0.5 * inertia * w * w;
+                        }
                         v_max = v_max.max(v2);
                         a_max = a_max.max((fd.x * fd.x + fd.y * fd.y) * im * im);
                         check += v.x + v.y + w + fd.x + fd.y + td;
@@ -386,14 +449,19 @@ impl<'a> Scene<'a> {
             // that underflows to -0.
             let kick_acc = keep_acc && co.kick != 0.0;
             let grav = g != Vec2::zeros();
-            if damp != Damping::NONE {
-                kick!(true, keep_acc, true);
-            } else if kick_acc || grav {
-                kick!(false, kick_acc, grav);
-            } else {
-                kick!(false, false, false);
+            match (damp != Damping::NONE, kick_acc || grav, stats) {
+                (true, _, true) => kick!(true, keep_acc, true, true),
+                (true, _, false) => kick!(true, keep_acc, true, false),
+                (false, true, true) => kick!(false, kick_acc, grav, true),
+                (false, true, false) => kick!(false, kick_acc, grav, false),
+                (false, false, true) => kick!(false, false, false, true),
+                (false, false, false) => kick!(false, false, false, false),
             }
-            unbalanced = crate::geom::sum_of_roots(mag2);
+            unbalanced = if stats {
+                crate::geom::sum_of_roots(mag2)
+            } else {
+                0.0
+            };
         }
         if !check.is_finite() {
             return Err(Status::NonFiniteState);
@@ -586,6 +654,7 @@ fn run_laws<L: ContactLaw>(
     force: &mut [Vec2],
     torque: &mut [Real],
     mag2: &mut [Real],
+    stats: bool,
 ) -> Result<(ForceStats, ForceStats)> {
     let np = list.0.len();
     let fs = pair_forces_listed(
@@ -601,6 +670,7 @@ fn run_laws<L: ContactLaw>(
         force,
         torque,
         mag2,
+        stats,
     )?;
     let nwp = wpairs.len();
     let ws = wall_forces(
