@@ -2,8 +2,10 @@
 //! One full step (detection + contact law + integration) on periodic
 //! polydisperse assemblies (sizes 0.45-1.40 D50, D50 = 1): a dense jammed
 //! packing and a driven dilute gas (packing fraction 0.80), frictional
-//! (mu = 0.5, kt = kn) and frictionless. Throughput is reported in
-//! particle-steps per second (criterion's "elements").
+//! (mu = 0.5, kt = kn) and frictionless; each scene one step at a time
+//! (`Scene::step`) and in runs of 10 steps (`Scene::run`, `_run10`).
+//! Throughput is reported in particle-steps per second (criterion's
+//! "elements").
 //!
 //! `cargo bench --bench step` (4 000, 16 000 and 64 000 disks; `DEM2D_BENCH_SIZES=4000`
 //! picks sizes).
@@ -18,6 +20,10 @@ fn sizes() -> Vec<usize> {
         .map(|s| s.split(',').filter_map(|v| v.trim().parse().ok()).collect())
         .unwrap_or_else(|| vec![4000, 16000, 64000])
 }
+
+/// Steps per `Scene::run` call in the `_run` benches (statistics of the
+/// last step only).
+const RUN: usize = 10;
 
 fn bench_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("step");
@@ -40,12 +46,25 @@ fn bench_step(c: &mut Criterion) {
             g.bench_with_input(BenchmarkId::new(format!("dense_{tag}"), n), &n, |b, _| {
                 b.iter(|| sc.step(dt).unwrap())
             });
+            g.throughput(Throughput::Elements((RUN * n) as u64));
+            g.bench_with_input(
+                BenchmarkId::new(format!("dense_{tag}_run{RUN}"), n),
+                &n,
+                |b, _| b.iter(|| sc.run(dt, RUN).unwrap()),
+            );
             let mut gas = gas(n, frictional);
             let dt = gas.default_time_step();
             gas.step(dt).unwrap();
+            g.throughput(Throughput::Elements(n as u64));
             g.bench_with_input(BenchmarkId::new(format!("gas_{tag}"), n), &n, |b, _| {
                 b.iter(|| gas.step(dt).unwrap())
             });
+            g.throughput(Throughput::Elements((RUN * n) as u64));
+            g.bench_with_input(
+                BenchmarkId::new(format!("gas_{tag}_run{RUN}"), n),
+                &n,
+                |b, _| b.iter(|| gas.run(dt, RUN).unwrap()),
+            );
             eprintln!(
                 "gas {tag} n={n}: {:.2} contacts per particle",
                 gas.last_stats().contacts as f64 / n as f64

@@ -1,7 +1,8 @@
 //! Steps one of the bench scenes many times, for profilers and quick
 //! timings: `cargo run --release --example step_profile -- dense|gas
 //! frictional|frictionless [n] [steps] [skin]` (defaults: dense frictional
-//! 4000 2000, the bench's skin 0.1). Prints the median (and the fastest) time per step over five
+//! 4000 2000, the bench's skin 0.1), in blocks of one `Scene::run` each
+//! (`DEM2D_STEP=1`: `Scene::step` one by one). Prints the median (and the fastest) time per step over five
 //! blocks (time on a CPU, not waiting for one, where Linux says it),
 //! the particle-steps per second and the number of pair-list rebuilds.
 //!
@@ -26,14 +27,20 @@ fn cpu_ns(wall: Instant) -> u64 {
         .unwrap_or_else(|| wall.elapsed().as_nanos() as u64)
 }
 
-/// The timed part: `steps` steps; returns the rebuild count.
+/// The timed part: `steps` steps in one [`Scene::run`] (statistics of the
+/// last step only), or one by one with [`Scene::step`] when `DEM2D_STEP`
+/// is set; returns the rebuild count.
 #[inline(never)]
 fn run(sc: &mut Scene, dt: Real, steps: usize) -> usize {
-    let mut rebuilds = 0;
-    for _ in 0..steps {
-        rebuilds += sc.step(dt).expect("step").rebuilt as usize;
+    if std::env::var_os("DEM2D_STEP").is_some() {
+        let mut rebuilds = 0;
+        for _ in 0..steps {
+            rebuilds += sc.step(dt).expect("step").rebuilt as usize;
+        }
+        rebuilds
+    } else {
+        sc.run(dt, steps).expect("run").rebuilds
     }
-    rebuilds
 }
 
 fn main() {
