@@ -162,7 +162,7 @@ fn compaction_to_a_void_ratio_stops_exactly_at_it() {
         target: CompactionTarget::VoidRatio(e0),
         max_rate: 0.2,
         approach_rate: 3e-3,
-        taper: 0.05,
+        taper: Compaction::TAPER,
         servo: Servo::default(),
         equilibrium: Equilibrium {
             unbalanced_ratio: 0.05,

@@ -79,6 +79,10 @@ pub struct Progress {
 }
 
 impl Compaction {
+    /// The usual [`Compaction::taper`]: a void-ratio target is approached
+    /// with a decreasing rate over its last 0.05 of void ratio.
+    pub const TAPER: Real = 0.05;
+
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         let t = match self.target {

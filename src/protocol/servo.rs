@@ -77,6 +77,19 @@ pub struct Equilibrium {
     pub max_steps: u64,
 }
 
+impl Equilibrium {
+    /// The loose criterion at which a compaction stops before the packing
+    /// is settled to the strict one: unbalanced ratio 0.05, stress within
+    /// 2 % of the target; the step limits of `self`.
+    pub fn relaxed(self) -> Equilibrium {
+        Equilibrium {
+            unbalanced_ratio: 0.05,
+            stress_tolerance: 0.02,
+            ..self
+        }
+    }
+}
+
 impl Default for Equilibrium {
     /// Unbalanced ratio 1e-3, stress within 0.5 % of p0, 20 to 20 000 steps.
     fn default() -> Self {

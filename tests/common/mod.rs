@@ -127,13 +127,9 @@ pub fn compacted_sample(
         target: CompactionTarget::Pressure(p0),
         max_rate: 0.2,
         approach_rate: 3e-3,
-        taper: 0.05,
+        taper: Compaction::TAPER,
         servo: Servo::default(),
-        equilibrium: Equilibrium {
-            unbalanced_ratio: 0.05,
-            stress_tolerance: 0.02,
-            ..eq
-        },
+        equilibrium: eq.relaxed(),
         max_steps: 400_000,
     };
     let first = compact(&mut sc, &c, dt, |_| {}).unwrap();

@@ -126,13 +126,9 @@ pub fn run(
         target,
         max_rate: k.max_rate,
         approach_rate: approach.min(k.max_rate),
-        taper: 0.05,
+        taper: Compaction::TAPER,
         servo,
-        equilibrium: Equilibrium {
-            unbalanced_ratio: 0.05,
-            stress_tolerance: 0.02,
-            ..eq
-        },
+        equilibrium: eq.relaxed(),
         max_steps: k.max_steps,
     };
     set_damping(&mut scene, 0.0, None)?;

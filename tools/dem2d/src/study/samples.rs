@@ -164,13 +164,9 @@ pub fn dense(n: usize, seed: u64, p_over_kn: Real, tolerance: Real) -> Result<Pa
         target: CompactionTarget::Pressure(p0),
         max_rate: sf.compaction.max_rate,
         approach_rate: (1e-3 * (p0 / sf.particles.density).sqrt() / d50).min(0.2),
-        taper: 0.05,
+        taper: Compaction::TAPER,
         servo,
-        equilibrium: Equilibrium {
-            unbalanced_ratio: 0.05,
-            stress_tolerance: 0.02,
-            ..eq
-        },
+        equilibrium: eq.relaxed(),
         max_steps: 2_000_000,
     };
     compact(&mut scene, &comp, dt, |_| {}).map_err(err("compaction"))?;
