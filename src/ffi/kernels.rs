@@ -429,6 +429,31 @@ fn integrate_in(p: &dem2d_integrate_params) -> Result<IntegrateIn> {
     })
 }
 
+/// Evaluates `one` for every index twice over the arrays in `state`: first
+/// only to sum `check` of the results, then, when that sum is finite, to
+/// `write` each result; a non-finite result (`NON_FINITE_STATE`) so
+/// leaves every array as it was.
+fn all_or_nothing<S, T>(
+    state: &mut S,
+    n: usize,
+    one: impl Fn(&S, usize) -> T,
+    check: impl Fn(&T) -> Real,
+    write: impl Fn(&mut S, usize, T),
+) -> Result<()> {
+    let mut sum: Real = 0.0;
+    for k in 0..n {
+        sum += check(&one(state, k));
+    }
+    if !sum.is_finite() {
+        return Err(Status::NonFiniteState);
+    }
+    for k in 0..n {
+        let r = one(state, k);
+        write(state, k, r);
+    }
+    Ok(())
+}
+
 fn positive(v: &[f64]) -> Result<()> {
     finite(v)?;
     if v.iter().any(|x| *x <= 0.0) {
@@ -532,25 +557,21 @@ pub unsafe extern "C" fn dem2d_integrate_drift(
             }
             (xn, vd, thn, wd)
         };
-        let mut check: Real = 0.0;
         let theta_of = |th: &[Real], k: usize| if th.is_empty() { 0.0 } else { th[k] };
-        for k in 0..n {
-            let (xn, vd, thn, wd) = one(k, x[k], v[k], theta_of(th, k), w[k]);
-            check += xn.x + xn.y + vd.x + vd.y + thn + wd;
-        }
-        if !check.is_finite() {
-            return Err(Status::NonFiniteState);
-        }
-        for k in 0..n {
-            let (xn, vd, thn, wd) = one(k, x[k], v[k], theta_of(th, k), w[k]);
-            x[k] = xn;
-            v[k] = vd;
-            if !th.is_empty() {
-                th[k] = thn;
-            }
-            w[k] = wd;
-        }
-        Ok(())
+        all_or_nothing(
+            &mut (x, v, th, w),
+            n,
+            |(x, v, th, w), k| one(k, x[k], v[k], theta_of(th, k), w[k]),
+            |&(xn, vd, thn, wd)| xn.x + xn.y + vd.x + vd.y + thn + wd,
+            |(x, v, th, w), k, (xn, vd, thn, wd)| {
+                x[k] = xn;
+                v[k] = vd;
+                if !th.is_empty() {
+                    th[k] = thn;
+                }
+                w[k] = wd;
+            },
+        )
     })
 }
 
@@ -631,22 +652,18 @@ pub unsafe extern "C" fn dem2d_integrate_kick(
             let wn = wk + td * (c_new * dt * ii[k]);
             (vn, wn, fd, td)
         };
-        let mut check: Real = 0.0;
-        for k in 0..n {
-            let (vn, wn, fd, td) = one(k, v[k], w[k], f[k], t[k]);
-            check += vn.x + vn.y + wn + fd.x + fd.y + td;
-        }
-        if !check.is_finite() {
-            return Err(Status::NonFiniteState);
-        }
-        for k in 0..n {
-            let (vn, wn, fd, td) = one(k, v[k], w[k], f[k], t[k]);
-            v[k] = vn;
-            w[k] = wn;
-            f[k] = fd;
-            t[k] = td;
-        }
-        Ok(())
+        all_or_nothing(
+            &mut (v, w, f, t),
+            n,
+            |(v, w, f, t), k| one(k, v[k], w[k], f[k], t[k]),
+            |&(vn, wn, fd, td)| vn.x + vn.y + wn + fd.x + fd.y + td,
+            |(v, w, f, t), k, (vn, wn, fd, td)| {
+                v[k] = vn;
+                w[k] = wn;
+                f[k] = fd;
+                t[k] = td;
+            },
+        )
     })
 }
 
