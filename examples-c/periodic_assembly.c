@@ -303,7 +303,9 @@ int main(void) {
         size_t done = 7;
         EXPECT(dem2d_scene_run(b, NAN, 3, &done, NULL), DEM2D_STATUS_NON_FINITE_INPUT);
         if (done != 0) return 1;
+        done = 7;
         EXPECT(dem2d_scene_run(NULL, 1e-3, 3, &done, NULL), DEM2D_STATUS_NULL_POINTER);
+        if (done != 0) return 1;
     }
     if (memcmp(keep, xy_caller, sizeof keep) != 0) return 1;
     double h[4];

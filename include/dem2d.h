@@ -95,8 +95,9 @@ enum dem2d_status
   DEM2D_STATUS_NOT_CONVERGED = 22,
   // A step would move a particle (or wall) further than the pair list's
   // skin covers, even with a list built at the start of the step; the
-  // state is as it was before the step. Use a smaller time step or a
-  // larger skin.
+  // state is as it was before the step (as for the other step errors,
+  // after the force evaluation a step may begin with). Use a smaller
+  // time step or a larger skin.
   DEM2D_STATUS_STEP_TOO_LARGE = 23,
 };
 #ifndef __cplusplus
@@ -427,6 +428,10 @@ typedef struct dem2d_voidcell_summary {
   // Mean valence of the most deforming cells.
   double high_valence;
 } dem2d_voidcell_summary;
+
+// The usual [`Compaction::taper`]: a void-ratio target is approached
+// with a decreasing rate over its last 0.05 of void ratio.
+#define Compaction_TAPER 0.05
 
 #ifdef __cplusplus
 extern "C" {
@@ -781,9 +786,11 @@ dem2d_status dem2d_scene_step(struct dem2d_scene *scene, double dt, struct dem2d
 // statistics that cost a pass of their own (kinetic energies, unbalanced
 // and mean contact force); the state is bit for bit that of the same
 // steps taken one by one. `done` (may be NULL) receives the number of
-// steps that succeeded, on success and also when a step fails (the scene
-// is then as after those steps); `stats` (may be NULL) receives the last
-// step's statistics on success only.
+// steps that succeeded, 0 on any error before the first step, and also
+// when a step fails (the scene is then as after those steps, and the
+// means and energies of its last statistics read NaN unless none
+// succeeded); `stats` (may be NULL) receives the last step's statistics
+// on success only.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene gives

@@ -64,8 +64,9 @@ pub enum Status {
     NotConverged = 22,
     /// A step would move a particle (or wall) further than the pair list's
     /// skin covers, even with a list built at the start of the step; the
-    /// state is as it was before the step. Use a smaller time step or a
-    /// larger skin.
+    /// state is as it was before the step (as for the other step errors,
+    /// after the force evaluation a step may begin with). Use a smaller
+    /// time step or a larger skin.
     StepTooLarge = 23,
 }
 

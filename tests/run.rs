@@ -129,6 +129,12 @@ fn a_failing_run_stops_after_the_last_good_step() {
     let r = b.run(dt, 40).unwrap_err();
     assert_eq!(r, RunError { done: k, status: e });
     assert!(state(&b) == before);
+    // The last good step was one without statistics: they read NaN, not 0
+    // (which would read as equilibrium).
+    let st = *b.last_stats();
+    assert!(st.unbalanced_ratio.is_nan() && st.kinetic_translational.is_nan());
+    assert_eq!(st.contacts, a.last_stats().contacts);
+    assert!(a.last_stats().unbalanced_ratio.is_finite());
     // Arguments are checked before any step.
     assert_eq!(
         b.run(Real::NAN, 3),

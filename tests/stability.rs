@@ -15,9 +15,10 @@ const KN: Real = 1.0e4;
 /// A disk squeezed between two walls: a linear oscillator of frequency
 /// `w = sqrt(2 kn / m)` while both contacts stay closed. The preload overlap
 /// (0.2) is larger than what the overlap limit (0.7 r = 0.35) lets the
-/// other contact reach, so a growing oscillation is caught by the limit
-/// before a contact can open (an opened contact would soften the
-/// oscillator and stabilise it, hiding the instability).
+/// other contact reach, so a growing oscillation is caught before a contact
+/// can open (an opened contact would soften the oscillator and stabilise
+/// it, hiding the instability): by the overlap limit, or, first in practice,
+/// by the step's displacement bound outgrowing the skin (`StepTooLarge`).
 fn oscillator(integrator: Integrator) -> (Scene<'static>, Real) {
     let mut sc = scene(
         1,
@@ -25,8 +26,10 @@ fn oscillator(integrator: Integrator) -> (Scene<'static>, Real) {
         Cell::open_box(-2.0, -2.0, 2.0, 2.0),
     );
     let mut p = *sc.params();
-    // Near the critical step the disk swings across the gap in one step
-    // (about 0.07 at 0.98 of it); the skin covers such steps.
+    // Near the critical step the position alternates in sign from step to
+    // step, so one step moves the disk by about twice the amplitude, and the
+    // step's bound (speed and acceleration terms) by more: the skin covers
+    // the stable runs (a bound of 0.05-0.13 at 0.98 of the critical step).
     p.skin = 0.3;
     p.integrator = integrator;
     p.max_overlap_fraction = 0.7;

@@ -498,9 +498,11 @@ pub unsafe extern "C" fn dem2d_scene_step(
 /// statistics that cost a pass of their own (kinetic energies, unbalanced
 /// and mean contact force); the state is bit for bit that of the same
 /// steps taken one by one. `done` (may be NULL) receives the number of
-/// steps that succeeded, on success and also when a step fails (the scene
-/// is then as after those steps); `stats` (may be NULL) receives the last
-/// step's statistics on success only.
+/// steps that succeeded, 0 on any error before the first step, and also
+/// when a step fails (the scene is then as after those steps, and the
+/// means and energies of its last statistics read NaN unless none
+/// succeeded); `stats` (may be NULL) receives the last step's statistics
+/// on success only.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene gives
@@ -520,6 +522,10 @@ pub unsafe extern "C" fn dem2d_scene_run(
     done: *mut usize,
     stats: *mut dem2d_step_stats,
 ) -> Status {
+    if !done.is_null() {
+        // SAFETY: non-null, borrowed for the call.
+        unsafe { *done = 0 };
+    }
     guard(|| {
         // SAFETY: handle contract.
         let s = unsafe { handle(scene)? };

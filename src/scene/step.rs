@@ -13,7 +13,9 @@ use crate::neighbor::{
 use crate::scene::ContactModel;
 use crate::status::{Result, Status};
 
-/// What one committed step measured.
+/// What one committed step measured. In the steps of [`Scene::run`] before
+/// its last, the means and energies are not computed and read NaN (a run
+/// that stops early leaves such a step's in [`Scene::last_stats`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepStats {
     /// Touching disk-disk contacts.
@@ -96,7 +98,9 @@ impl<'a> Scene<'a> {
     /// finite-state check). A run gives the same state, bit for bit, as the
     /// same steps taken one by one.
     ///
-    /// Errors: as [`Scene::step`], with the number of steps that succeeded.
+    /// Errors: as [`Scene::step`], with the number of steps that succeeded;
+    /// [`Scene::last_stats`] is then the last good step's, whose means and
+    /// energies read NaN unless it was the first.
     pub fn run(&mut self, dt: Real, steps: usize) -> core::result::Result<RunStats, RunError> {
         let fail = |done, status| RunError { done, status };
         if !dt.is_finite() {
@@ -127,7 +131,7 @@ impl<'a> Scene<'a> {
     }
 
     /// One step; without `stats` the statistics of [`Scene::run`]'s
-    /// intermediate steps are skipped (they read 0).
+    /// intermediate steps are skipped (they read NaN).
     fn transact(&mut self, dt: Real, stats: bool) -> Result<StepStats> {
         let p = self.params;
         let co = p.integrator.coefficients();
@@ -183,7 +187,15 @@ impl<'a> Scene<'a> {
         }
         let hl = p.model.history_len();
         if rebuild {
-            self.rebuild_into_next(list_skin)?;
+            // A skin-0 list widened past what the periodic cell holds: the
+            // step is what is too large.
+            self.rebuild_into_next(list_skin).map_err(|e| {
+                if list_skin > p.skin && e == Status::CellTooSmall {
+                    Status::StepTooLarge
+                } else {
+                    e
+                }
+            })?;
         } else {
             // Pair histories are read from the committed buffer by the force
             // loop itself; only the few wall histories are copied.
@@ -482,6 +494,14 @@ impl<'a> Scene<'a> {
         };
         st.kinetic_translational = ke_t;
         st.kinetic_rotational = ke_r;
+        if !stats {
+            // Not computed.
+            st.mean_contact_force = Real::NAN;
+            st.mean_unbalanced_force = Real::NAN;
+            st.unbalanced_ratio = Real::NAN;
+            st.kinetic_translational = Real::NAN;
+            st.kinetic_rotational = Real::NAN;
+        }
 
         // Commit.
         let mut wall_shift: Real = 0.0;
