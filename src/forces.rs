@@ -121,20 +121,17 @@ pub fn pair_forces<L: ContactLaw>(
         pair_force,
         force,
         torque,
-        mag2: &mut [],
     };
-    pair_loop::<L, false, false, true>(law, b, fr, io)
+    pair_loop::<L, false, false>(law, b, fr, io)
 }
 
 /// The pair loop of a scene step: pair constants
 /// ([`ContactLaw::pair_constant`]) come from `consts`, computed at the
 /// list rebuild, and the histories of the previous step from `hist_old`
 /// when given (no copy between the buffers of a transactional step),
-/// otherwise from `hist` itself. `mag2` is scratch of at least one value per
-/// pair: the loop stores the squared force of each touching contact there
-/// and takes their roots in a separate pass
-/// ([`crate::geom::sum_of_roots`]), off the loop's critical path. Without
-/// `stats` neither is done and `force_sum` is 0.
+/// otherwise from `hist` itself. With `stats` the force magnitudes are
+/// summed from `pair_force` after the loop, off its critical path
+/// ([`crate::geom::sum_of_norms`]); otherwise `force_sum` is 0.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces_listed<L: ContactLaw>(
     law: &L,
@@ -148,10 +145,9 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     pair_force: &mut [[Real; 2]],
     force: &mut [Vec2],
     torque: &mut [Real],
-    mag2: &mut [Real],
     stats: bool,
 ) -> Result<ForceStats> {
-    if consts.len() < pairs.len() || mag2.len() < pairs.len() {
+    if consts.len() < pairs.len() || pair_force.len() < pairs.len() {
         return Err(Status::LengthMismatch);
     }
     let io = PairIo {
@@ -163,21 +159,20 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
         pair_force,
         force,
         torque,
-        mag2,
     };
     if let Some(old) = hist_old {
         if old.len() < pairs.len() * L::HISTORY {
             return Err(Status::LengthMismatch);
         }
     }
-    let mut st = match (hist_old.is_some(), stats) {
-        (true, true) => pair_loop::<L, true, true, true>(law, b, fr, io)?,
-        (true, false) => pair_loop::<L, true, true, false>(law, b, fr, io)?,
-        (false, true) => pair_loop::<L, false, true, true>(law, b, fr, io)?,
-        (false, false) => pair_loop::<L, false, true, false>(law, b, fr, io)?,
+    let mut st = if hist_old.is_some() {
+        pair_loop::<L, true, true>(law, b, fr, io)?
+    } else {
+        pair_loop::<L, false, true>(law, b, fr, io)?
     };
     if stats {
-        st.force_sum = crate::geom::sum_of_roots(&mag2[..st.contacts]);
+        // Pairs apart hold zeros, which add nothing.
+        st.force_sum = crate::geom::sum_of_norms(&pair_force[..pairs.len()]);
     }
     Ok(st)
 }
@@ -224,15 +219,12 @@ struct PairIo<'a, 'b> {
     pair_force: &'b mut [[Real; 2]],
     force: &'b mut [Vec2],
     torque: &'b mut [Real],
-    mag2: &'b mut [Real],
 }
 
 /// The pair loop. With `SPLIT` the old histories come from `hist_old`,
 /// otherwise from `hist` itself. With `SCENE` the pair constants come from
-/// `consts` and the squared contact forces go to `mag2` (the caller sums
-/// their roots); otherwise the law computes the constants and the loop sums
-/// the force magnitudes itself. Without `STATS` (scene only) no force
-/// magnitude is recorded or summed.
+/// `consts` and the caller sums the force magnitudes; otherwise the law
+/// computes the constants and the loop sums the force magnitudes itself.
 ///
 /// Every array is cut to the length the loop indexes and every pair index
 /// is checked against the body count, so the compiler drops the per-access
@@ -242,7 +234,7 @@ struct PairIo<'a, 'b> {
 /// self-image pair, handled apart), which performs exactly the same
 /// operations in the same order as updating the arrays pair by pair.
 #[inline(always)]
-fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const STATS: bool>(
+fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
     law: &L,
     b: &Bodies,
     fr: &Frame,
@@ -279,7 +271,6 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const STATS: b
     let (shifts, pair_force) = (&io.shifts[..np], &mut io.pair_force[..np]);
     let (hist, hist_old) = (io.hist, io.hist_old);
     let consts = if SCENE { &io.consts[..np] } else { &[] };
-    let mag2 = if SCENE { &mut io.mag2[..np] } else { &mut [] };
     let (h00, h01, h10, h11) = (fr.h[(0, 0)], fr.h[(0, 1)], fr.h[(1, 0)], fr.h[(1, 1)]);
     let (l00, l01, l10, l11) = (fr.l[(0, 0)], fr.l[(0, 1)], fr.l[(1, 0)], fr.l[(1, 1)]);
     let mut st = ForceStats::default();
@@ -491,13 +482,8 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const STATS: b
                     torque[j] -= rho_j * c.tangential;
                 }
             }
-            if STATS {
-                let m2 = c.normal * c.normal + c.tangential * c.tangential;
-                if SCENE {
-                    mag2[st.contacts] = m2;
-                } else {
-                    st.force_sum += sqrt(m2);
-                }
+            if !SCENE {
+                st.force_sum += sqrt(c.normal * c.normal + c.tangential * c.tangential);
             }
             st.contacts += 1;
         }

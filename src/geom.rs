@@ -59,6 +59,24 @@ pub fn sum_of_roots(v: &[Real]) -> Real {
     s
 }
 
+/// `sum |v|` over 2-vectors, with the roots taken two at a time as
+/// [`sum_of_roots`] takes them (the same sum, bit for bit, as
+/// [`sum_of_roots`] of the squared norms).
+pub fn sum_of_norms(v: &[[Real; 2]]) -> Real {
+    let m2 = |a: &[Real; 2]| a[0] * a[0] + a[1] * a[1];
+    let mut s = 0.0;
+    let mut pairs = v.chunks_exact(2);
+    for c in &mut pairs {
+        let (a, b) = sqrt_pair(m2(&c[0]), m2(&c[1]));
+        s += a;
+        s += b;
+    }
+    for x in pairs.remainder() {
+        s += sqrt(m2(x));
+    }
+    s
+}
+
 /// Sine (libm).
 #[inline(always)]
 pub fn sin(x: Real) -> Real {
@@ -196,6 +214,33 @@ pub fn singular_values(m: &Mat2) -> (Real, Real) {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn sum_of_norms_is_sum_of_roots_with_zeros_between() {
+        // Vectors with zero ones interleaved (the pairs apart in a pair
+        // list), against the roots of the squared norms of the others.
+        let mut v = [[0.0; 2]; 37];
+        let mut sq = [0.0; 37];
+        let mut nz = 0;
+        let mut x: u64 = 12345;
+        for k in 0..v.len() {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            if x >> 62 != 0 {
+                let a = (x >> 11) as Real / (1u64 << 53) as Real * 1e3;
+                let b = ((x >> 7) & 0xffff) as Real - 3e4;
+                v[k] = [a, b];
+                sq[nz] = a * a + b * b;
+                nz += 1;
+            }
+        }
+        assert!(nz > 10 && nz < v.len());
+        assert_eq!(
+            sum_of_norms(&v).to_bits(),
+            sum_of_roots(&sq[..nz]).to_bits()
+        );
+    }
     use super::*;
 
     #[test]

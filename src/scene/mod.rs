@@ -94,9 +94,8 @@ struct Scratch<'a> {
     /// Start of each particle's pairs in a new list (`n + 1` entries), for
     /// the history transfer at rebuilds.
     rows: &'a mut [u32],
-    /// Squared contact forces (one per pair), then squared unbalanced
-    /// forces (one per particle), whose roots the step sums apart from the
-    /// loops that produce them.
+    /// Squared unbalanced forces (one per particle), whose roots the step
+    /// sums apart from the loop that produces them.
     mag2: &'a mut [Real],
 }
 
@@ -189,7 +188,7 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
             counts: a.take(c.bins.max(9) + 1)?,
             perm: a.take(n)?,
             rows: a.take(n + 1)?,
-            mag2: a.take(c.pairs.max(n))?,
+            mag2: a.take(n)?,
         },
     })
 }

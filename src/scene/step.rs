@@ -355,7 +355,6 @@ impl<'a> Scene<'a> {
                     hl,
                     f_tmp.0,
                     f_tmp.1,
-                    &mut s.scratch.mag2[..],
                     stats,
                 )?
             };
@@ -673,7 +672,6 @@ fn run_laws<L: ContactLaw>(
     hl: usize,
     force: &mut [Vec2],
     torque: &mut [Real],
-    mag2: &mut [Real],
     stats: bool,
 ) -> Result<(ForceStats, ForceStats)> {
     let np = list.0.len();
@@ -689,7 +687,6 @@ fn run_laws<L: ContactLaw>(
         &mut vals.force[..np],
         force,
         torque,
-        mag2,
         stats,
     )?;
     let nwp = wpairs.len();
