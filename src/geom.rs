@@ -223,14 +223,14 @@ mod tests {
         let mut sq = [0.0; 37];
         let mut nz = 0;
         let mut x: u64 = 12345;
-        for k in 0..v.len() {
+        for vk in v.iter_mut() {
             x = x
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             if x >> 62 != 0 {
                 let a = (x >> 11) as Real / (1u64 << 53) as Real * 1e3;
                 let b = ((x >> 7) & 0xffff) as Real - 3e4;
-                v[k] = [a, b];
+                *vk = [a, b];
                 sq[nz] = a * a + b * b;
                 nz += 1;
             }
