@@ -56,6 +56,9 @@
 //!   --tile-from M              tile every size from the state of M disks
 //!                              (0: never; default: automatic, see above)
 //!   --agreement-max 100000     largest dense state of the force checks
+//!   --zeta 0.1                 normal damping ratio of the timed scenes
+//!                              and of the checks (0: undamped, where
+//!                              gran/hooke/history has dem2d's law too)
 //! ```
 //!
 //! LAMMPS styles: `granular` is `pair_style granular` with `hooke`,
@@ -125,6 +128,8 @@ struct Opts {
     tile_from: Option<usize>,
     /// The force agreement runs on the dense states up to this size.
     agreement_max: usize,
+    /// Normal damping ratio of the timed scenes and of the checks.
+    zeta: Real,
 }
 
 fn opts() -> Opts {
@@ -141,6 +146,7 @@ fn opts() -> Opts {
         lmp: "lmp".into(),
         tile_from: None,
         agreement_max: 100_000,
+        zeta: ZETA,
     };
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut k = 0;
@@ -174,6 +180,7 @@ fn opts() -> Opts {
             "--lmp" => o.lmp = val.clone(),
             "--tile-from" => o.tile_from = Some(val.parse().unwrap()),
             "--agreement-max" => o.agreement_max = val.parse().unwrap(),
+            "--zeta" => o.zeta = val.parse().unwrap(),
             _ => panic!("unknown option {key}"),
         }
         k += 2;
@@ -795,7 +802,7 @@ fn collision(series: &[(f64, f64, f64)]) -> (f64, f64) {
 /// Two equal disks (diameter 1, density 1) approach head-on at relative
 /// speed 1 from a gap of 0.01, in dem2d and in LAMMPS, at `dt`.
 fn two_disks(dt_fraction: Real, o: &Opts, lmp_style: Style) -> [(f64, f64, f64); 2] {
-    let zeta = ZETA;
+    let zeta = o.zeta;
     let side = 10.0;
     let gap = 0.01;
     let x1 = Vec2::new(0.5 * side - 0.5 - 0.5 * gap, 0.5 * side);
@@ -831,7 +838,7 @@ fn two_disks(dt_fraction: Real, o: &Opts, lmp_style: Style) -> [(f64, f64, f64);
     let run = Lmp {
         data: &data,
         style: lmp_style,
-        zeta: ZETA,
+        zeta,
         density: 1.0,
         dt,
         skin: o.lammps_skin,
@@ -920,10 +927,10 @@ fn time_dem2d(
     dt: Real,
     steps: u64,
     t_gas: Option<Real>,
-    skin: Real,
+    (skin, zeta): (Real, Real),
 ) -> (f64, f64, u64, f64) {
     let rss0 = memory_status("VmRSS:");
-    let mut sc = s.scene(skin, ZETA);
+    let mut sc = s.scene(skin, zeta);
     sc.compute_forces().unwrap();
     let mut rebuilds = 0;
     let cpu = cpu_seconds();
@@ -1038,10 +1045,15 @@ fn main() {
     let version = lammps_version(&o.lmp);
     println!("LAMMPS {version}; styles {:?}", o.styles);
     println!(
-        "law: kn = {KN:e}, kt = {KT:e}, mu = {MU}, damping ratio {ZETA}; \
+        "law: kn = {KN:e}, kt = {KT:e}, mu = {MU}, damping ratio {}; \
          tsuji argument {:.17e}, gran/hooke/history gamma_n {:.6e}",
-        tsuji_argument(ZETA),
-        hooke_gamma_n(ZETA, 1.0)
+        o.zeta,
+        if o.zeta > 0.0 {
+            tsuji_argument(o.zeta)
+        } else {
+            0.0
+        },
+        hooke_gamma_n(o.zeta, 1.0)
     );
     println!(
         "skin: dem2d {} D50, LAMMPS {} D50 (neigh_modify delay 0 every 1 check yes)",
@@ -1084,7 +1096,7 @@ fn main() {
         for kind in [Kind::Dense, Kind::Gas] {
             let (state, data, how) = state(kind, n, &o);
             println!("state {} n={n}: {how}", kind.name());
-            let sc = state.scene(o.skin, ZETA);
+            let sc = state.scene(o.skin, o.zeta);
             let dt = sc.default_time_step();
             let t_gas = (kind == Kind::Gas).then(|| temperature(&sc));
             let steps = ((o.particle_steps / n as f64).round() as u64).max(o.min_steps);
@@ -1115,8 +1127,8 @@ fn main() {
         for &style in &o.styles {
             // (steps, damping ratio, spins of the state set to zero)
             let checks = [
-                (0, ZETA, false),
-                (1, ZETA, false),
+                (0, o.zeta, false),
+                (1, o.zeta, false),
                 (1, 0.0, false),
                 (1, 0.0, true),
                 (10, 0.0, false),
@@ -1170,7 +1182,8 @@ fn main() {
     );
     for rep in 0..o.repeats {
         for c in cases.iter_mut() {
-            let (secs, cpu, rb, rss) = time_dem2d(&c.state, c.dt, c.steps, c.t_gas, o.skin);
+            let (secs, cpu, rb, rss) =
+                time_dem2d(&c.state, c.dt, c.steps, c.t_gas, (o.skin, o.zeta));
             c.dem2d_rss = c.dem2d_rss.max(rss);
             let work = c.n as f64 * c.steps as f64;
             let pps = work / secs;
@@ -1190,7 +1203,7 @@ fn main() {
                 let run = Lmp {
                     data: &c.data,
                     style,
-                    zeta: ZETA,
+                    zeta: o.zeta,
                     density: c.state.density,
                     dt: c.dt,
                     skin: o.lammps_skin,
@@ -1300,7 +1313,7 @@ fn main() {
     println!("\nmemory per disk:");
     for c in &cases {
         let caps = Capacities::for_particles(c.n);
-        let bytes = Scene::size_bytes(&caps, &params(o.skin, ZETA)).unwrap();
+        let bytes = Scene::size_bytes(&caps, &params(o.skin, o.zeta)).unwrap();
         let mut line = format!(
             "{:>5} n={:>7}: dem2d scene {:.0} bytes (Scene::size_bytes, \
              Capacities::for_particles",

@@ -522,11 +522,11 @@ pub unsafe extern "C" fn dem2d_scene_run(
     done: *mut usize,
     stats: *mut dem2d_step_stats,
 ) -> Status {
-    if !done.is_null() {
-        // SAFETY: non-null, borrowed for the call.
-        unsafe { *done = 0 };
-    }
     guard(|| {
+        if !done.is_null() {
+            // SAFETY: non-null, borrowed for the call.
+            unsafe { *done = 0 };
+        }
         // SAFETY: handle contract.
         let s = unsafe { handle(scene)? };
         let r = s.run(dt, steps);
