@@ -16,7 +16,6 @@ use dem2d::fabric::{
     void_cell_fabric, void_cell_vectors, void_statistics, void_vector_fabric,
 };
 use dem2d::geom::{Mat2, Real, Vec2};
-use dem2d::graph::Domain;
 use dem2d::voidcell::{polygon_moments, ContactPoint, Options};
 use dem2d::Status;
 use std::f64::consts::PI;
@@ -238,14 +237,7 @@ fn void_ratio_and_coordination_identities_on_the_torus() {
 #[test]
 fn open_patch_statistics_count_the_outer_face() {
     let s = perturbed(10, 8, 0.1, 0.0, 23);
-    let mut o = s.clone();
-    let keep: Vec<usize> = (0..o.pairs.len())
-        .filter(|c| o.shifts[*c] == [0, 0])
-        .collect();
-    o.pairs = keep.iter().map(|c| s.pairs[*c]).collect();
-    o.forces = keep.iter().map(|c| s.forces[*c]).collect();
-    o.shifts.clear();
-    o.domain = Domain::Open;
+    let o = s.open_patch();
     let mut ws = Workspace::for_scene(&o);
     let z_c = Still::of(&o);
     let c = analyse(&o, &z_c, &mut ws, &Options::default());

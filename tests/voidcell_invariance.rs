@@ -5,7 +5,6 @@
 mod voidcell_common;
 
 use dem2d::geom::{inverse, Mat2, Real, Vec2};
-use dem2d::graph::Domain;
 use dem2d::voidcell::{Options, VoidCells};
 use std::collections::HashMap;
 use voidcell_common::*;
@@ -203,14 +202,7 @@ fn rotating_by_90_degrees() {
     // Spins are invariant under a rotation.
     assert!((a.means.material_spin - b.means.material_spin).abs() < 1e-12 * l.norm());
     // Same for an open patch.
-    let mut o = s.clone();
-    let keep: Vec<usize> = (0..o.pairs.len())
-        .filter(|c| o.shifts[*c] == [0, 0])
-        .collect();
-    o.pairs = keep.iter().map(|c| s.pairs[*c]).collect();
-    o.forces = keep.iter().map(|c| s.forces[*c]).collect();
-    o.shifts.clear();
-    o.domain = Domain::Open;
+    let o = s.open_patch();
     let mut ot = o.clone();
     ot.map(&rot);
     let mut wa = Workspace::for_scene(&o);

@@ -20,15 +20,7 @@ fn sheared(seed: u64) -> Scene {
 
 /// An open patch (contacts across the periodic boundary dropped).
 fn open_patch(seed: u64) -> Scene {
-    let mut s = perturbed(10, 8, 0.1, 0.2, seed);
-    let keep: Vec<usize> = (0..s.pairs.len())
-        .filter(|c| s.shifts[*c] == [0, 0])
-        .collect();
-    s.pairs = keep.iter().map(|c| s.pairs[*c]).collect();
-    s.forces = keep.iter().map(|c| s.forces[*c]).collect();
-    s.shifts.clear();
-    s.domain = Domain::Open;
-    s
+    perturbed(10, 8, 0.1, 0.2, seed).open_patch()
 }
 
 #[test]

@@ -55,6 +55,21 @@ impl Scene {
         self.domain.cell()
     }
 
+    /// The same assembly as an open patch: the contacts across the periodic
+    /// boundary dropped.
+    pub fn open_patch(&self) -> Scene {
+        let keep: Vec<usize> = (0..self.pairs.len())
+            .filter(|c| self.shifts[*c] == [0, 0])
+            .collect();
+        Scene {
+            pairs: keep.iter().map(|c| self.pairs[*c]).collect(),
+            forces: keep.iter().map(|c| self.forces[*c]).collect(),
+            shifts: Vec::new(),
+            domain: Domain::Open,
+            ..self.clone()
+        }
+    }
+
     /// Adds a contact bearing force `f`.
     pub fn contact(&mut self, i: u32, j: u32, n: Shift, f: Real) {
         self.pairs.push([i, j]);
