@@ -104,19 +104,6 @@ fn contact_free_assembly_moves_affinely_in_a_deforming_cell() {
 #[test]
 fn failed_step_leaves_the_state_bit_identical() {
     let mut sc = dense(2);
-    let snapshot = |sc: &Scene| {
-        (
-            sc.positions().to_vec(),
-            sc.velocities().to_vec(),
-            sc.spins().to_vec(),
-            sc.angles().to_vec(),
-            sc.forces().to_vec(),
-            sc.pair_histories().to_vec(),
-            sc.ids().to_vec(),
-            sc.cell().h,
-            sc.time(),
-        )
-    };
     // Send one disk onto a neighbour so fast that one step overlaps them
     // beyond the limit: first further than the skin covers (refused before
     // it moves anything), then, with a skin that covers it, into an overlap

@@ -29,28 +29,6 @@ fn sample(damping: Damping, gravity: bool, integrator: Integrator) -> Scene<'sta
     sc
 }
 
-type State = (
-    Vec<Vec2>,
-    Vec<Vec2>,
-    Vec<Real>,
-    Vec<Real>,
-    Vec<Vec2>,
-    Vec<Real>,
-    Vec<u32>,
-);
-
-fn state(sc: &Scene) -> State {
-    (
-        sc.positions().to_vec(),
-        sc.velocities().to_vec(),
-        sc.spins().to_vec(),
-        sc.angles().to_vec(),
-        sc.forces().to_vec(),
-        sc.pair_histories().to_vec(),
-        sc.ids().to_vec(),
-    )
-}
-
 #[test]
 fn a_run_is_the_same_steps_bit_for_bit() {
     let variants = [
@@ -79,7 +57,7 @@ fn a_run_is_the_same_steps_bit_for_bit() {
         assert_eq!(r.rebuilds, rebuilds, "{integrator:?}");
         assert!(rebuilds > 1, "the runs rebuild their lists");
         assert!(
-            state(&a) == state(&b),
+            snapshot(&a) == snapshot(&b),
             "{damping:?} {gravity} {integrator:?}"
         );
         // The last step's statistics are all there.
@@ -114,9 +92,9 @@ fn a_failing_run_stops_after_the_last_good_step() {
     };
     let (mut a, dt) = aimed();
     let mut fails_at = None;
-    let mut before = state(&a);
+    let mut before = snapshot(&a);
     for k in 0..40 {
-        let s0 = state(&a);
+        let s0 = snapshot(&a);
         if let Err(e) = a.step(dt) {
             fails_at = Some((k, e));
             before = s0;
@@ -128,7 +106,7 @@ fn a_failing_run_stops_after_the_last_good_step() {
     let (mut b, _) = aimed();
     let r = b.run(dt, 40).unwrap_err();
     assert_eq!(r, RunError { done: k, status: e });
-    assert!(state(&b) == before);
+    assert!(snapshot(&b) == before);
     // The last good step was one without statistics: they read NaN, not 0
     // (which would read as equilibrium).
     let st = *b.last_stats();
@@ -144,6 +122,6 @@ fn a_failing_run_stops_after_the_last_good_step() {
         })
     );
     assert_eq!(b.run(-dt, 3).unwrap_err().status, Status::InvalidArgument);
-    assert!(state(&b) == before);
+    assert!(snapshot(&b) == before);
     assert_eq!(b.run(dt, 0).unwrap().steps, 0);
 }

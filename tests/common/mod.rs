@@ -3,7 +3,7 @@
 
 use dem2d::cell::Cell;
 use dem2d::contact::{Frictionless, LinearCoulomb};
-use dem2d::geom::{Real, Vec2};
+use dem2d::geom::{Mat2, Real, Vec2};
 use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
 
 /// Mass of a disk of radius r, density rho, thickness 1.
@@ -147,4 +147,33 @@ pub fn compacted_sample(
     };
     let r = hold_pressure(&mut sc, p0, &Servo::default(), &eq, dt, |_| {}).unwrap();
     (sc, dt, r)
+}
+
+/// Every committed value a step changes: positions, velocities, spins,
+/// angles, forces, pair histories, particle order, cell and time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    pub x: Vec<Vec2>,
+    pub v: Vec<Vec2>,
+    pub omega: Vec<Real>,
+    pub theta: Vec<Real>,
+    pub f: Vec<Vec2>,
+    pub hist: Vec<Real>,
+    pub ids: Vec<u32>,
+    pub h: Mat2,
+    pub time: Real,
+}
+
+pub fn snapshot(sc: &Scene) -> Snapshot {
+    Snapshot {
+        x: sc.positions().to_vec(),
+        v: sc.velocities().to_vec(),
+        omega: sc.spins().to_vec(),
+        theta: sc.angles().to_vec(),
+        f: sc.forces().to_vec(),
+        hist: sc.pair_histories().to_vec(),
+        ids: sc.ids().to_vec(),
+        h: sc.cell().h,
+        time: sc.time(),
+    }
 }
