@@ -46,33 +46,27 @@ pub fn sqrt_pair(a: Real, b: Real) -> (Real, Real) {
 /// taken two at a time (`sqrtpd`, correctly rounded like `sqrtsd`), which
 /// halves their cost.
 pub fn sum_of_roots(v: &[Real]) -> Real {
-    let mut s = 0.0;
-    let mut pairs = v.chunks_exact(2);
-    for c in &mut pairs {
-        let (a, b) = sqrt_pair(c[0], c[1]);
-        s += a;
-        s += b;
-    }
-    for x in pairs.remainder() {
-        s += sqrt(*x);
-    }
-    s
+    sum_of_roots_of(v, |x| *x)
 }
 
-/// `sum |v|` over 2-vectors, with the roots taken two at a time as
-/// [`sum_of_roots`] takes them (the same sum, bit for bit, as
-/// [`sum_of_roots`] of the squared norms).
+/// `sum |v|` over 2-vectors: [`sum_of_roots`] of their squared norms, taken
+/// the same way (the same bits).
 pub fn sum_of_norms(v: &[[Real; 2]]) -> Real {
-    let m2 = |a: &[Real; 2]| a[0] * a[0] + a[1] * a[1];
+    sum_of_roots_of(v, |a| a[0] * a[0] + a[1] * a[1])
+}
+
+/// The sum of `sqrt(sq(x))` over `v`, in order, the roots two at a time.
+#[inline(always)]
+fn sum_of_roots_of<T>(v: &[T], sq: impl Fn(&T) -> Real) -> Real {
     let mut s = 0.0;
     let mut pairs = v.chunks_exact(2);
     for c in &mut pairs {
-        let (a, b) = sqrt_pair(m2(&c[0]), m2(&c[1]));
+        let (a, b) = sqrt_pair(sq(&c[0]), sq(&c[1]));
         s += a;
         s += b;
     }
     for x in pairs.remainder() {
-        s += sqrt(m2(x));
+        s += sqrt(sq(x));
     }
     s
 }
