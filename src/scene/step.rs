@@ -150,20 +150,23 @@ impl<'a> Scene<'a> {
             wall.point += wall.velocity * dt;
             self.s.walls_nxt[w] = wall;
         }
+        // This step's own bounds on the particles' displacement beyond the
+        // affine map and on the walls'.
+        let step_delta = dt * (self.v_max + c_pre * dt * self.a_max);
+        let step_wall = dt * vw_max;
         // Rebuild test on predicted bounds (see `list_still_valid`).
         let rebuild = if !self.list_valid {
             true
         } else {
             let (m_norm, _) = singular_values(&m);
-            let vd = self.v_max + c_pre * dt * self.a_max;
-            let delta = m_norm * self.delta_max + dt * vd;
+            let delta = m_norm * self.delta_max + step_delta;
             let h_ref_inv = inverse(&self.h_ref).ok_or(Status::DegenerateCell)?;
             !list_still_valid(
                 &(h_new * h_ref_inv),
                 self.r_max,
                 p.skin,
                 delta,
-                self.wall_shift + dt * vw_max,
+                self.wall_shift + step_wall,
             )
         };
         // A list built now must hold every contact this step can make. A
@@ -172,12 +175,7 @@ impl<'a> Scene<'a> {
         // with the skin the step needs.
         let mut list_skin = p.skin;
         if rebuild {
-            let need = skin_for_step(
-                &m,
-                self.r_max,
-                dt * (self.v_max + c_pre * dt * self.a_max),
-                dt * vw_max,
-            );
+            let need = skin_for_step(&m, self.r_max, step_delta, step_wall);
             if need > list_skin {
                 if list_skin > 0.0 {
                     return Err(Status::StepTooLarge);
