@@ -122,7 +122,11 @@ pub fn pair_forces<L: ContactLaw>(
         force,
         torque,
     };
-    pair_loop::<L, false, false>(law, b, fr, io)
+    if fr.l == Mat2::zeros() {
+        pair_loop::<L, false, false, false>(law, b, fr, io)
+    } else {
+        pair_loop::<L, false, false, true>(law, b, fr, io)
+    }
 }
 
 /// The pair loop of a scene step: pair constants
@@ -165,10 +169,12 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
             return Err(Status::LengthMismatch);
         }
     }
-    let mut st = if hist_old.is_some() {
-        pair_loop::<L, true, true>(law, b, fr, io)?
-    } else {
-        pair_loop::<L, false, true>(law, b, fr, io)?
+    let affine = fr.l != Mat2::zeros();
+    let mut st = match (hist_old.is_some(), affine) {
+        (true, true) => pair_loop::<L, true, true, true>(law, b, fr, io)?,
+        (true, false) => pair_loop::<L, true, true, false>(law, b, fr, io)?,
+        (false, true) => pair_loop::<L, false, true, true>(law, b, fr, io)?,
+        (false, false) => pair_loop::<L, false, true, false>(law, b, fr, io)?,
     };
     if stats {
         // Pairs apart hold zeros, which add nothing.
@@ -181,17 +187,15 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
 const CHUNK: usize = 32;
 const _: () = assert!(CHUNK.is_power_of_two());
 
-/// One pair after the distance pass.
+/// One pair after the distance pass: only what the pass computed (the
+/// indices and radii are read again in pass 2, from lines pass 1 has just
+/// brought in), so that a pair costs three stores, not seven.
 #[derive(Clone, Copy, Default)]
 struct Candidate {
     p: usize,
-    i: usize,
-    j: usize,
     bx: Real,
     by: Real,
     d2: Real,
-    ri: Real,
-    rj: Real,
 }
 
 /// The geometry of one touching pair, for the law's pass.
@@ -200,8 +204,6 @@ struct Geometry {
     p: usize,
     i: usize,
     j: usize,
-    bx: Real,
-    by: Real,
     nx: Real,
     ny: Real,
     delta: Real,
@@ -225,16 +227,18 @@ struct PairIo<'a, 'b> {
 /// otherwise from `hist` itself. With `SCENE` the pair constants come from
 /// `consts` and the caller sums the force magnitudes; otherwise the law
 /// computes the constants and the loop sums the force magnitudes itself.
+/// Without `AFFINE` the cell's velocity gradient is zero and its term of
+/// the relative velocity, `L b`, is left out (it would add zeros).
 ///
 /// Every array is cut to the length the loop indexes and every pair index
-/// is checked against the body count, so the compiler drops the per-access
-/// bounds checks. The force and torque on `i` are held in registers while
-/// consecutive pairs share `i` (a sorted half list lists all pairs of `i`
-/// together, and no pair of that run adds to `i` as its `j`, except a
-/// self-image pair, handled apart), which performs exactly the same
-/// operations in the same order as updating the arrays pair by pair.
+/// is checked against the body count in pass 1. Each contact updates the
+/// force and torque arrays of both disks in place, with no branch: holding
+/// `i`'s sums in registers over a run of pairs sharing `i` needs a test for
+/// the end of the run, which is as unpredictable as the run lengths and
+/// mispredicted about once per disk and step (docs/PERFORMANCE.md, fifth
+/// round).
 #[inline(always)]
-fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
+fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: bool>(
     law: &L,
     b: &Bodies,
     fr: &Frame,
@@ -274,15 +278,14 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
     let (h00, h01, h10, h11) = (fr.h[(0, 0)], fr.h[(0, 1)], fr.h[(1, 0)], fr.h[(1, 1)]);
     let (l00, l01, l10, l11) = (fr.l[(0, 0)], fr.l[(0, 1)], fr.l[(1, 0)], fr.l[(1, 1)]);
     let mut st = ForceStats::default();
-    // The run of pairs sharing `ci`: its force and torque in registers.
-    let mut ci = usize::MAX;
-    let (mut fxi, mut fyi, mut ti) = (0.0, 0.0, 0.0);
     // Pairs go in chunks through three passes: distances (which pairs
     // touch), geometry of the touching ones (the root and the divisions),
     // then the law and the forces, which so never wait on those long
     // latencies.
     let mut cand = [Candidate::default(); CHUNK];
     let mut geo = [Geometry::default(); CHUNK];
+    // The branch vectors of `geo`, for the affine term only.
+    let mut branch = [[0.0; 2]; CHUNK];
     let mut p0 = 0;
     while p0 < np {
         let p1 = (p0 + CHUNK).min(np);
@@ -319,16 +322,7 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
             #[allow(clippy::neg_cmp_op_on_partial_ord)]
             let touching = !(d2 >= rs * rs);
             // `nc < CHUNK` always; the mask only spares the bounds check.
-            cand[nc & (CHUNK - 1)] = Candidate {
-                p,
-                i,
-                j,
-                bx,
-                by,
-                d2,
-                ri,
-                rj,
-            };
+            cand[nc & (CHUNK - 1)] = Candidate { p, bx, by, d2 };
             nc += touching as usize;
             pair_force[p] = [0.0, 0.0];
             // The scene's histories go to a buffer of their own, so every
@@ -345,16 +339,11 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
         let mut nt = 0;
         macro_rules! geometry {
             ($c:expr, $d:expr) => {{
-                let Candidate {
-                    p,
-                    i,
-                    j,
-                    bx,
-                    by,
-                    d2: _,
-                    ri,
-                    rj,
-                } = $c;
+                let Candidate { p, bx, by, d2: _ } = $c;
+                // Checked against the body count in pass 1.
+                let [i, j] = pairs[p];
+                let (i, j) = (i as usize, j as usize);
+                let (ri, rj) = (radius[i], radius[j]);
                 let d: Real = $d;
                 let delta = (ri + rj) - d;
                 let rmin = if ri < rj { ri } else { rj };
@@ -370,12 +359,13 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
                         st.max_overlap_ratio = ratio;
                     }
                 }
+                if AFFINE {
+                    branch[nt & (CHUNK - 1)] = [bx, by];
+                }
                 geo[nt] = Geometry {
                     p,
                     i,
                     j,
-                    bx,
-                    by,
                     nx: bx / d,
                     ny: by / d,
                     delta,
@@ -395,36 +385,24 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
             geometry!(*c, sqrt(c.d2));
         }
         // Pass 3: the law and the forces.
-        for g in &geo[..nt] {
+        for (g, &[bx, by]) in geo[..nt].iter().zip(&branch) {
             let Geometry {
                 p,
                 i,
                 j,
-                bx,
-                by,
                 nx,
                 ny,
                 delta,
                 rho_i,
                 rho_j,
             } = *g;
-            if i != ci {
-                if ci != usize::MAX {
-                    force[ci] = Vec2::new(fxi, fyi);
-                    if L::TANGENTIAL {
-                        torque[ci] = ti;
-                    }
-                }
-                ci = i;
-                (fxi, fyi) = (force[i].x, force[i].y);
-                if L::TANGENTIAL {
-                    ti = torque[i];
-                }
-            }
             // t = perp(n) = (-ny, nx).
             let (vi, vj) = (v[i], v[j]);
-            let dvx = (vj.x - vi.x) + (l00 * bx + l01 * by);
-            let dvy = (vj.y - vi.y) + (l10 * bx + l11 * by);
+            let (mut dvx, mut dvy) = (vj.x - vi.x, vj.y - vi.y);
+            if AFFINE {
+                dvx += l00 * bx + l01 * by;
+                dvy += l10 * bx + l11 * by;
+            }
             let (mut dvex, mut dvey) = (dvx, dvy);
             if weighted {
                 let (ei, ej) = (v_eval[i], v_eval[j]);
@@ -463,24 +441,13 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
             // term would be a zero, and the sums never hold a negative zero
             // (they start at +0 and `x - x = +0`), so adding it changes no
             // bit.
-            fxi -= fx;
-            fyi -= fy;
+            force[i].x -= fx;
+            force[i].y -= fy;
+            force[j].x += fx;
+            force[j].y += fy;
             if L::TANGENTIAL {
-                ti -= rho_i * c.tangential;
-            }
-            if j == ci {
-                // A disk touching its own periodic image.
-                fxi += fx;
-                fyi += fy;
-                if L::TANGENTIAL {
-                    ti -= rho_j * c.tangential;
-                }
-            } else {
-                force[j].x += fx;
-                force[j].y += fy;
-                if L::TANGENTIAL {
-                    torque[j] -= rho_j * c.tangential;
-                }
+                torque[i] -= rho_i * c.tangential;
+                torque[j] -= rho_j * c.tangential;
             }
             if !SCENE {
                 st.force_sum += sqrt(c.normal * c.normal + c.tangential * c.tangential);
@@ -488,12 +455,6 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool>(
             st.contacts += 1;
         }
         p0 = p1;
-    }
-    if ci != usize::MAX {
-        force[ci] = Vec2::new(fxi, fyi);
-        if L::TANGENTIAL {
-            torque[ci] = ti;
-        }
     }
     Ok(st)
 }
