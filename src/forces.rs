@@ -202,8 +202,8 @@ struct Candidate {
 #[derive(Clone, Copy, Default)]
 struct Geometry {
     p: usize,
-    i: usize,
-    j: usize,
+    /// The pair's `[i, j]`, as listed.
+    ij: [u32; 2],
     nx: Real,
     ny: Real,
     delta: Real,
@@ -341,9 +341,8 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
             ($c:expr, $d:expr) => {{
                 let Candidate { p, bx, by, d2: _ } = $c;
                 // Checked against the body count in pass 1.
-                let [i, j] = pairs[p];
-                let (i, j) = (i as usize, j as usize);
-                let (ri, rj) = (radius[i], radius[j]);
+                let ij = pairs[p];
+                let (ri, rj) = (radius[ij[0] as usize], radius[ij[1] as usize]);
                 let d: Real = $d;
                 let delta = (ri + rj) - d;
                 let rmin = if ri < rj { ri } else { rj };
@@ -364,8 +363,7 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
                 }
                 geo[nt] = Geometry {
                     p,
-                    i,
-                    j,
+                    ij,
                     nx: bx / d,
                     ny: by / d,
                     delta,
@@ -388,8 +386,7 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
         for (g, &[bx, by]) in geo[..nt].iter().zip(&branch) {
             let Geometry {
                 p,
-                i,
-                j,
+                ij: [i, j],
                 nx,
                 ny,
                 delta,
@@ -397,6 +394,7 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
                 rho_j,
             } = *g;
             // t = perp(n) = (-ny, nx).
+            let (i, j) = (i as usize, j as usize);
             let (vi, vj) = (v[i], v[j]);
             let (mut dvx, mut dvy) = (vj.x - vi.x, vj.y - vi.y);
             if AFFINE {
