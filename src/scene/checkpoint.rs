@@ -223,7 +223,7 @@ impl<'a> Scene<'a> {
         w.u64(self.cell.periodic as u64);
         w.plain(&[
             self.time,
-            self.delta_max,
+            self.delta_bound,
             self.v_max,
             self.a_max,
             self.wall_shift,
@@ -362,7 +362,7 @@ impl<'a> Scene<'a> {
         self.cell = cell;
         self.h_ref = m[2];
         self.time = sc[0];
-        self.delta_max = sc[1];
+        self.delta_bound = sc[1];
         self.v_max = sc[2];
         self.a_max = sc[3];
         self.wall_shift = sc[4];

@@ -243,7 +243,7 @@ pub struct Scene<'a> {
     forces_valid: bool,
     list_valid: bool,
     // Bounds maintained by the last committed step, for the rebuild test.
-    delta_max: Real,
+    delta_bound: Real,
     v_max: Real,
     a_max: Real,
     wall_shift: Real,
@@ -294,7 +294,7 @@ impl<'a> Scene<'a> {
             steps: 0,
             forces_valid: false,
             list_valid: false,
-            delta_max: 0.0,
+            delta_bound: 0.0,
             v_max: 0.0,
             a_max: 0.0,
             wall_shift: 0.0,

@@ -154,20 +154,33 @@ impl<'a> Scene<'a> {
         // affine map and on the walls'.
         let step_delta = dt * (self.v_max + c_pre * dt * self.a_max);
         let step_wall = dt * vw_max;
-        // Rebuild test on predicted bounds (see `list_still_valid`).
+        // Rebuild test on predicted bounds (see `list_still_valid`). The
+        // displacement since the last rebuild is known by a bound kept from
+        // step to step; only when that bound fails the test is the
+        // displacement itself measured, so the test decides as if it were
+        // measured every step.
+        let (m_norm, _) = singular_values(&m);
+        let mut delta_base = self.delta_bound;
         let rebuild = if !self.list_valid {
             true
         } else {
-            let (m_norm, _) = singular_values(&m);
-            let delta = m_norm * self.delta_max + step_delta;
             let h_ref_inv = inverse(&self.h_ref).ok_or(Status::DegenerateCell)?;
-            !list_still_valid(
-                &(h_new * h_ref_inv),
-                self.r_max,
-                p.skin,
-                delta,
-                self.wall_shift + step_wall,
-            )
+            let f = h_new * h_ref_inv;
+            let valid = |delta: Real| {
+                list_still_valid(
+                    &f,
+                    self.r_max,
+                    p.skin,
+                    m_norm * delta + step_delta,
+                    self.wall_shift + step_wall,
+                )
+            };
+            if valid(delta_base) {
+                false
+            } else {
+                delta_base = self.displacement_since_rebuild()?;
+                !valid(delta_base)
+            }
         };
         // A list built now must hold every contact this step can make. A
         // step whose own displacement bound needs more than the set skin is
@@ -201,23 +214,21 @@ impl<'a> Scene<'a> {
             self.s.vals_nxt.wall_hist[..nwp].copy_from_slice(&self.s.vals.wall_hist[..nwp]);
         }
         let h_ref = if rebuild { self.cell.h } else { self.h_ref };
-        let f_ref = h_new * inverse(&h_ref).ok_or(Status::DegenerateCell)?;
 
         // Drift: x' = o + M (x - o) + dt v_d, velocities to the force-evaluation value.
         let n = self.n;
         let origin = self.cell.origin;
         let s = &mut self.s;
-        let (stat, x_src, x_ref): (&super::Static, &[Vec2], &[Vec2]) = if rebuild {
-            (&s.stat_nxt, &s.stat_nxt.x_ref[..n], &s.stat_nxt.x_ref[..n])
+        let (stat, x_src): (&super::Static, &[Vec2]) = if rebuild {
+            (&s.stat_nxt, &s.stat_nxt.x_ref[..n])
         } else {
-            (&s.stat, &s.cur.x[..n], &s.stat.x_ref[..n])
+            (&s.stat, &s.cur.x[..n])
         };
         let perm: Option<&[u32]> = if rebuild {
             Some(&s.scratch.perm[..n])
         } else {
             None
         };
-        let mut delta_max: Real = 0.0;
         let mut check: Real = 0.0;
         // The old accelerations are kept when an integrator needs them later.
         let eval_weight = if p.model.damping_ratio() > 0.0 || p.damping != Damping::NONE {
@@ -249,7 +260,7 @@ impl<'a> Scene<'a> {
             let (im, ii) = (&stat.inv_mass[..n], &stat.inv_inertia[..n]);
             let acc = &mut s.scratch.acc[..n];
             let acc_w = &mut s.scratch.acc_w[..n];
-            let (x_src, x_ref) = (&x_src[..n], &x_ref[..n]);
+            let x_src = &x_src[..n];
             let pre = c_pre * dt;
             macro_rules! drift {
                 ($k:ident, $o:expr) => {{
@@ -269,11 +280,6 @@ impl<'a> Scene<'a> {
                     }
                     df[$k] = Vec2::zeros();
                     dt_[$k] = 0.0;
-                    let d = x - (origin + f_ref * (x_ref[$k] - origin));
-                    let d2 = d.x * d.x + d.y * d.y;
-                    if d2 > delta_max {
-                        delta_max = d2;
-                    }
                     check += x.x + x.y + vd.x + vd.y + wd;
                 }};
             }
@@ -290,7 +296,6 @@ impl<'a> Scene<'a> {
                 }
             }
         }
-        let delta_max = crate::geom::sqrt(delta_max);
         if !check.is_finite() {
             return Err(Status::NonFiniteState);
         }
@@ -525,7 +530,17 @@ impl<'a> Scene<'a> {
         if dt > 0.0 {
             self.steps += 1;
         }
-        self.delta_max = delta_max;
+        // The displacement beyond the affine map grows by at most
+        // `m_norm |d| + step_delta` (see `list_still_valid`); the margin
+        // covers the rounding of the measured value, which maps the
+        // reference positions with `h h_ref^-1` rather than the product of
+        // the steps' `M` (a few units of the last place of the cell's size
+        // per step).
+        let base = if rebuild { 0.0 } else { m_norm * delta_base };
+        let h = &self.cell.h;
+        let margin =
+            1e-12 * (h[(0, 0)].abs() + h[(0, 1)].abs() + h[(1, 0)].abs() + h[(1, 1)].abs());
+        self.delta_bound = (base + step_delta) * (1.0 + 1e-12) + margin;
         self.v_max = crate::geom::sqrt(v_max);
         self.a_max = crate::geom::sqrt(a_max);
         self.wall_shift = wall_shift;
@@ -534,6 +549,24 @@ impl<'a> Scene<'a> {
         self.list_valid = list_skin == p.skin;
         self.last = st;
         Ok(st)
+    }
+
+    /// The largest displacement of a disk since the last rebuild beyond the
+    /// affine map of the cell, `|x - (o + h h_ref^-1 (x_ref - o))|`, of the
+    /// committed state.
+    fn displacement_since_rebuild(&self) -> Result<Real> {
+        let n = self.n;
+        let origin = self.cell.origin;
+        let f_ref = self.cell.h * inverse(&self.h_ref).ok_or(Status::DegenerateCell)?;
+        let mut d2_max: Real = 0.0;
+        for (x, x_ref) in self.s.cur.x[..n].iter().zip(&self.s.stat.x_ref[..n]) {
+            let d = x - (origin + f_ref * (x_ref - origin));
+            let d2 = d.x * d.x + d.y * d.y;
+            if d2 > d2_max {
+                d2_max = d2;
+            }
+        }
+        Ok(crate::geom::sqrt(d2_max))
     }
 
     /// Wraps, re-orders and lists the committed state into the next
@@ -701,4 +734,77 @@ fn run_laws<L: ContactLaw>(
         &mut vals.wall_total[..walls.len()],
     )?;
     Ok((fs, ws))
+}
+
+#[cfg(all(test, feature = "alloc"))]
+mod tests {
+    use crate::cell::Cell;
+    use crate::contact::LinearCoulomb;
+    use crate::geom::{Mat2, Real, Vec2};
+    use crate::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
+
+    /// A frictional gas on a jittered grid with random motion, in a cell
+    /// deformed by `l`.
+    fn gas(l: Mat2) -> Scene<'static> {
+        let law = LinearCoulomb {
+            kn: 1e4,
+            kt: 1e4,
+            mu: 0.5,
+            damping_ratio: 0.1,
+        };
+        let (n, m, pitch) = (144, 12, 1.6);
+        let side = m as Real * pitch;
+        let caps = Capacities::for_particles(n);
+        let mut sc = Scene::new(
+            caps,
+            StepParams::new(ContactModel::LinearCoulomb(law)),
+            Cell::periodic_rect(side, side),
+        )
+        .unwrap();
+        let mut seed: u64 = 7;
+        let mut uniform = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as Real / (1u64 << 53) as Real
+        };
+        for k in 0..n {
+            let x = Vec2::new(
+                ((k % m) as Real + 0.5 + 0.2 * (uniform() - 0.5)) * pitch,
+                ((k / m) as Real + 0.5 + 0.2 * (uniform() - 0.5)) * pitch,
+            );
+            sc.add_disk(&Disk::at_rest(x, 0.5 + 0.2 * uniform(), 1.0))
+                .unwrap();
+        }
+        for k in 0..n {
+            let v = Vec2::new(uniform() - 0.5, uniform() - 0.5) * 4.0;
+            sc.set_motion(k, v, uniform() - 0.5).unwrap();
+        }
+        sc.set_velocity_gradient(l).unwrap();
+        sc
+    }
+
+    /// The displacement bound kept from step to step is never below the
+    /// displacement itself, in a still, a shearing and a compressing cell,
+    /// over many rebuilds; so the rebuild test, which measures only when
+    /// the bound fails it, decides as if it measured every step.
+    #[test]
+    fn the_displacement_bound_holds() {
+        for l in [
+            Mat2::zeros(),
+            Mat2::new(0.0, 0.4, 0.0, 0.0),
+            Mat2::new(-0.2, 0.05, 0.0, -0.1),
+        ] {
+            let mut sc = gas(l);
+            let dt = 0.2 * sc.critical_time_step();
+            let mut rebuilds = 0;
+            for _ in 0..1500 {
+                rebuilds += sc.step(dt).unwrap().rebuilt as usize;
+                let d = sc.displacement_since_rebuild().unwrap();
+                assert!(d <= sc.delta_bound, "{d} > {}", sc.delta_bound);
+                assert!(d > 0.0);
+            }
+            assert!(rebuilds > 5, "{rebuilds} rebuilds");
+        }
+    }
 }
