@@ -262,14 +262,21 @@ impl<'a> Scene<'a> {
             let acc_w = &mut s.scratch.acc_w[..n];
             let x_src = &x_src[..n];
             let pre = c_pre * dt;
+            // A still cell about the origin maps every position onto itself
+            // (`1 x + 0 y` is `x`), so its map is left out.
+            let still = m == Mat2::identity() && origin == Vec2::zeros();
             macro_rules! drift {
-                ($k:ident, $o:expr) => {{
+                ($k:ident, $o:expr, $still:expr) => {{
                     let o = $o;
                     let a = sf[o] * im[$k];
                     let alpha = st[o] * ii[$k];
                     let vd = sv[o] + a * pre;
                     let wd = sw[o] + alpha * pre;
-                    let x = origin + m * (x_src[$k] - origin) + vd * dt;
+                    let x = if $still {
+                        x_src[$k] + vd * dt
+                    } else {
+                        origin + m * (x_src[$k] - origin) + vd * dt
+                    };
                     dx_[$k] = x;
                     dv[$k] = vd;
                     dth[$k] = sth[o] + wd * dt;
@@ -286,12 +293,17 @@ impl<'a> Scene<'a> {
             match perm {
                 Some(pm) => {
                     for k in 0..n {
-                        drift!(k, pm[k] as usize);
+                        drift!(k, pm[k] as usize, false);
+                    }
+                }
+                None if still => {
+                    for k in 0..n {
+                        drift!(k, k, true);
                     }
                 }
                 None => {
                     for k in 0..n {
-                        drift!(k, k);
+                        drift!(k, k, false);
                     }
                 }
             }
