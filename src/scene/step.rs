@@ -279,7 +279,8 @@ impl<'a> Scene<'a> {
                     };
                     dx_[$k] = x;
                     dv[$k] = vd;
-                    dth[$k] = sth[o] + wd * dt;
+                    let th = sth[o] + wd * dt;
+                    dth[$k] = th;
                     dw[$k] = wd;
                     if keep_acc {
                         acc[$k] = a * dt;
@@ -287,7 +288,9 @@ impl<'a> Scene<'a> {
                     }
                     df[$k] = Vec2::zeros();
                     dt_[$k] = 0.0;
-                    check += x.x + x.y + vd.x + vd.y + wd;
+                    // A non-finite `vd` or `wd` makes `x` or `th` non-finite
+                    // too (also at dt = 0, where `inf * 0` is NaN).
+                    check += x.x + x.y + th;
                 }};
             }
             match perm {
@@ -460,8 +463,12 @@ impl<'a> Scene<'a> {
                             ke_t += 0.5 * mass * v2;
                             ke_r += 0.5 * inertia * w * w;
                         }
-                        v_max = v_max.max(v2);
-                        a_max = a_max.max((fd.x * fd.x + fd.y * fd.y) * im * im);
+                        // Selects, not `f64::max`: a NaN is skipped either
+                        // way (and fails the step below), and a select is
+                        // one instruction.
+                        let a2 = (fd.x * fd.x + fd.y * fd.y) * im * im;
+                        v_max = if v2 > v_max { v2 } else { v_max };
+                        a_max = if a2 > a_max { a2 } else { a_max };
                         check += v.x + v.y + w + fd.x + fd.y + td;
                     }
                 };
