@@ -269,7 +269,9 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
         &b.radius[..n],
         &b.inv_mass[..n],
     );
-    let v_eval = if weighted { &b.v_eval[..n] } else { &[] };
+    // Of length `n` either way (unread unless weighted), so that one test
+    // of an index against `n` covers it with the other arrays.
+    let v_eval = if weighted { &b.v_eval[..n] } else { v };
     let (force, torque) = (&mut io.force[..n], &mut io.torque[..n]);
     let pairs = io.pairs;
     let (shifts, pair_force) = (&io.shifts[..np], &mut io.pair_force[..np]);
@@ -395,6 +397,12 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
             } = *g;
             // t = perp(n) = (-ny, nx).
             let (i, j) = (i as usize, j as usize);
+            // Both were checked in pass 1; tested again here (predictably)
+            // so that the compiler drops the bounds checks of the accesses
+            // below, all to arrays of length `n` or `np`.
+            if i >= n || j >= n || p >= np {
+                return Err(Status::IndexOutOfRange);
+            }
             let (vi, vj) = (v[i], v[j]);
             let (mut dvx, mut dvy) = (vj.x - vi.x, vj.y - vi.y);
             if AFFINE {
