@@ -237,6 +237,9 @@ impl<'a> Scene<'a> {
             0.0
         };
         let keep_acc = eval_weight != 0.0 || co.kick != 0.0;
+        // The angular ones only by the kick: contact dashpots see the
+        // translational velocities alone.
+        let keep_acc_w = keep_acc && (p.damping != Damping::NONE || co.kick != 0.0);
         {
             let src: &Dynamic = &s.cur;
             let dst: &mut Dynamic = &mut s.nxt;
@@ -284,6 +287,8 @@ impl<'a> Scene<'a> {
                     dw[$k] = wd;
                     if keep_acc {
                         acc[$k] = a * dt;
+                    }
+                    if keep_acc_w {
                         acc_w[$k] = alpha * dt;
                     }
                     df[$k] = Vec2::zeros();
