@@ -474,7 +474,10 @@ impl<'a> Scene<'a> {
                         let a2 = (fd.x * fd.x + fd.y * fd.y) * im * im;
                         v_max = if v2 > v_max { v2 } else { v_max };
                         a_max = if a2 > a_max { a2 } else { a_max };
-                        check += v.x + v.y + w + fd.x + fd.y + td;
+                        // A non-finite force or torque makes `v` or `w`
+                        // non-finite too (`inf * 0` is NaN where the inverse
+                        // mass or the step is 0).
+                        check += v.x + v.y + w;
                     }
                 };
             }
