@@ -208,22 +208,19 @@ pub fn singular_values(m: &Mat2) -> (Real, Real) {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
 
     #[test]
     fn sum_of_norms_is_sum_of_roots_with_zeros_between() {
         // Vectors with zero ones interleaved (the pairs apart in a pair
         // list), against the roots of the squared norms of the others.
+        let mut rng = crate::protocol::SplitMix64::new(12345);
         let mut v = [[0.0; 2]; 37];
         let mut sq = [0.0; 37];
         let mut nz = 0;
-        let mut x: u64 = 12345;
         for vk in v.iter_mut() {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            if x >> 62 != 0 {
-                let a = (x >> 11) as Real / (1u64 << 53) as Real * 1e3;
-                let b = ((x >> 7) & 0xffff) as Real - 3e4;
+            if rng.uniform() < 0.75 {
+                let (a, b) = (1e3 * rng.uniform(), 6e4 * (rng.uniform() - 0.5));
                 *vk = [a, b];
                 sq[nz] = a * a + b * b;
                 nz += 1;
@@ -235,7 +232,6 @@ mod tests {
             sum_of_roots(&sq[..nz]).to_bits()
         );
     }
-    use super::*;
 
     #[test]
     fn sum_of_roots_matches_a_plain_loop() {

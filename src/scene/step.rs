@@ -768,6 +768,7 @@ mod tests {
     use crate::cell::Cell;
     use crate::contact::LinearCoulomb;
     use crate::geom::{Mat2, Real, Vec2};
+    use crate::protocol::SplitMix64;
     use crate::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
 
     /// A frictional gas on a jittered grid with random motion, in a cell
@@ -788,13 +789,8 @@ mod tests {
             Cell::periodic_rect(side, side),
         )
         .unwrap();
-        let mut seed: u64 = 7;
-        let mut uniform = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as Real / (1u64 << 53) as Real
-        };
+        let mut rng = SplitMix64::new(7);
+        let mut uniform = move || rng.uniform();
         for k in 0..n {
             let x = Vec2::new(
                 ((k % m) as Real + 0.5 + 0.2 * (uniform() - 0.5)) * pitch,
