@@ -2,7 +2,9 @@
 //! timings: `cargo run --release --example step_profile -- dense|gas
 //! frictional|frictionless [n] [steps] [skin]` (defaults: dense frictional
 //! 4000 2000, the bench's skin 0.1), in blocks of one `Scene::run` each
-//! (`DEM2D_STEP=1`: `Scene::step` one by one). Prints the median (and the fastest) time per step over five
+//! (`DEM2D_STEP=1`: `Scene::step` one by one; `DEM2D_ZETA=z`: the timed
+//! steps with normal damping ratio `z`, e.g. 0 for the undamped law of the
+//! LAMMPS comparison). Prints the median (and the fastest) time per step over five
 //! blocks (time on a CPU, not waiting for one, where Linux says it),
 //! the particle-steps per second and the number of pair-list rebuilds.
 //!
@@ -14,7 +16,7 @@
 mod common;
 
 use dem2d::geom::Real;
-use dem2d::scene::Scene;
+use dem2d::scene::{ContactModel, Scene};
 use std::time::Instant;
 
 /// Nanoseconds this thread has run on a CPU (Linux), so that time spent
@@ -60,6 +62,14 @@ fn main() {
         let mut p = *sc.params();
         p.skin = skin;
         sc.set_params(p).expect("skin");
+    }
+    if let Some(z) = std::env::var("DEM2D_ZETA").ok().and_then(|s| s.parse().ok()) {
+        let mut p = *sc.params();
+        match &mut p.model {
+            ContactModel::Frictionless(l) => l.damping_ratio = z,
+            ContactModel::LinearCoulomb(l) => l.damping_ratio = z,
+        }
+        sc.set_params(p).expect("damping ratio");
     }
     let dt = sc.default_time_step();
     sc.step(dt).expect("step");

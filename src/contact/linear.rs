@@ -8,11 +8,12 @@ use crate::geom::{sqrt, Real};
 
 /// Normal force of a linear spring-dashpot without tension:
 /// `fn = max(0, kn overlap - cn v_n)`, with `cn` the pair constant
-/// ([`dashpot_coefficient`]).
+/// ([`dashpot_coefficient`]). Without `DASHPOT` the dashpot is left out,
+/// as it is at `zeta = 0`.
 #[inline(always)]
-fn normal_force(kn: Real, zeta: Real, k: &ContactKinematics) -> Real {
+fn normal_force<const DASHPOT: bool>(kn: Real, zeta: Real, k: &ContactKinematics) -> Real {
     let mut f = kn * k.overlap;
-    if zeta > 0.0 {
+    if DASHPOT && zeta > 0.0 {
         f -= k.pair_constant * k.normal_velocity;
     }
     if f > 0.0 {
@@ -50,7 +51,7 @@ impl ContactLaw for Frictionless {
     #[inline(always)]
     fn force(&self, k: &ContactKinematics, _: &mut [Real]) -> ContactForce {
         ContactForce {
-            normal: normal_force(self.kn, self.damping_ratio, k),
+            normal: normal_force::<true>(self.kn, self.damping_ratio, k),
             tangential: 0.0,
         }
     }
@@ -99,7 +100,41 @@ impl ContactLaw for LinearCoulomb {
 
     #[inline(always)]
     fn force(&self, k: &ContactKinematics, hist: &mut [Real]) -> ContactForce {
-        let fnorm = normal_force(self.kn, self.damping_ratio, k);
+        self.force_with::<true>(k, hist)
+    }
+
+    #[inline(always)]
+    fn pair_constant(&self, effective_mass: Real) -> Real {
+        dashpot_coefficient(self.kn, self.damping_ratio, effective_mass)
+    }
+
+    fn stiffness(&self) -> (Real, Real) {
+        (self.kn, self.kt)
+    }
+
+    fn damping_ratio(&self) -> Real {
+        self.damping_ratio
+    }
+
+    fn elastic_energy(&self, overlap: Real, hist: &[Real]) -> Real {
+        let t = if self.kt > 0.0 {
+            0.5 * hist[0] * hist[0] / self.kt
+        } else {
+            0.0
+        };
+        0.5 * self.kn * overlap * overlap + t
+    }
+}
+
+impl LinearCoulomb {
+    /// [`ContactLaw::force`], with the dashpot left out unless `DASHPOT`.
+    #[inline(always)]
+    fn force_with<const DASHPOT: bool>(
+        &self,
+        k: &ContactKinematics,
+        hist: &mut [Real],
+    ) -> ContactForce {
+        let fnorm = normal_force::<DASHPOT>(self.kn, self.damping_ratio, k);
         let limit = self.mu * fnorm;
         let mut du = k.tangential_velocity * k.dt;
         if hist[0] == 0.0 {
@@ -124,26 +159,72 @@ impl ContactLaw for LinearCoulomb {
             tangential: ft,
         }
     }
+}
+
+/// A linear law whose damping ratio is zero, with its dashpot compiled
+/// out: a scene steps with it when the ratio is 0, so that its force loop
+/// neither reads the pair constants nor selects away a zero dashpot force.
+/// The forces are those of the law itself, bit for bit (its dashpot term
+/// is skipped at a ratio of 0 too).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Elastic<L>(pub L);
+
+impl ContactLaw for Elastic<Frictionless> {
+    const HISTORY: usize = Frictionless::HISTORY;
+    const TANGENTIAL: bool = Frictionless::TANGENTIAL;
 
     #[inline(always)]
-    fn pair_constant(&self, effective_mass: Real) -> Real {
-        dashpot_coefficient(self.kn, self.damping_ratio, effective_mass)
+    fn force(&self, k: &ContactKinematics, _: &mut [Real]) -> ContactForce {
+        ContactForce {
+            normal: normal_force::<false>(self.0.kn, 0.0, k),
+            tangential: 0.0,
+        }
+    }
+
+    #[inline(always)]
+    fn pair_constant(&self, _: Real) -> Real {
+        0.0
     }
 
     fn stiffness(&self) -> (Real, Real) {
-        (self.kn, self.kt)
+        self.0.stiffness()
     }
 
     fn damping_ratio(&self) -> Real {
-        self.damping_ratio
+        0.0
     }
 
     fn elastic_energy(&self, overlap: Real, hist: &[Real]) -> Real {
-        let t = if self.kt > 0.0 {
-            0.5 * hist[0] * hist[0] / self.kt
-        } else {
-            0.0
-        };
-        0.5 * self.kn * overlap * overlap + t
+        self.0.elastic_energy(overlap, hist)
+    }
+}
+
+impl ContactLaw for Elastic<LinearCoulomb> {
+    const HISTORY: usize = LinearCoulomb::HISTORY;
+
+    #[inline(always)]
+    fn force(&self, k: &ContactKinematics, hist: &mut [Real]) -> ContactForce {
+        self.0.force_with::<false>(k, hist)
+    }
+
+    #[inline(always)]
+    fn pair_constant(&self, _: Real) -> Real {
+        0.0
+    }
+
+    fn stiffness(&self) -> (Real, Real) {
+        self.0.stiffness()
+    }
+
+    fn damping_ratio(&self) -> Real {
+        0.0
+    }
+
+    fn flip_history(&self, hist: &mut [Real]) {
+        self.0.flip_history(hist)
+    }
+
+    fn elastic_energy(&self, overlap: Real, hist: &[Real]) -> Real {
+        self.0.elastic_energy(overlap, hist)
     }
 }

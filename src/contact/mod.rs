@@ -18,6 +18,7 @@ mod dashpot;
 mod linear;
 
 pub use dashpot::{damping_ratio_from_restitution, restitution_from_damping_ratio};
+pub(crate) use linear::Elastic;
 pub use linear::{dashpot_coefficient, Frictionless, LinearCoulomb};
 
 use crate::geom::Real;

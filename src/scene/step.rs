@@ -3,7 +3,7 @@
 
 use super::{Dynamic, Scene};
 use crate::cell::BinGrid;
-use crate::contact::ContactLaw;
+use crate::contact::{ContactLaw, Elastic};
 use crate::forces::{pair_forces_listed, wall_forces, Bodies, ForceStats, Frame};
 use crate::geom::{inverse, norm, singular_values, Mat2, Real, Vec2};
 use crate::integrate::Damping;
@@ -382,7 +382,15 @@ impl<'a> Scene<'a> {
                 )?
             };
         }
+        // An undamped law steps with its dashpot compiled out (the same
+        // forces, bit for bit).
         let (fs, ws) = match p.model {
+            ContactModel::Frictionless(law) if law.damping_ratio == 0.0 => {
+                with_law!(&Elastic(law))
+            }
+            ContactModel::LinearCoulomb(law) if law.damping_ratio == 0.0 => {
+                with_law!(&Elastic(law))
+            }
             ContactModel::Frictionless(law) => with_law!(&law),
             ContactModel::LinearCoulomb(law) => with_law!(&law),
         };
