@@ -63,7 +63,10 @@ fn main() {
         p.skin = skin;
         sc.set_params(p).expect("skin");
     }
-    if let Some(z) = std::env::var("DEM2D_ZETA").ok().and_then(|s| s.parse().ok()) {
+    if let Some(z) = std::env::var("DEM2D_ZETA")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
         let mut p = *sc.params();
         match &mut p.model {
             ContactModel::Frictionless(l) => l.damping_ratio = z,

@@ -4,7 +4,7 @@
 //! torque, pair list, contact history or step statistic shows up here.
 //!
 //! The scenes cover what the step can do: friction and no friction, normal
-//! dashpots, local and viscous damping, the three integrators, a deforming
+//! dashpots and none, local and viscous damping, the three integrators, a deforming
 //! periodic cell (many rebuilds, histories carried across them and across
 //! the cell boundary) and disks between planar walls in an open box.
 //!
@@ -130,6 +130,38 @@ fn frictional_compression_and_shear() {
         &sc,
         0xf55b_73e8_005c_eb63,
     );
+}
+
+/// An undamped frictional assembly (its law steps with the dashpot
+/// compiled out) compressed and sheared by the cell, then relaxed with
+/// local damping (which makes the contacts see evaluation velocities).
+#[test]
+fn undamped_frictional_shear() {
+    let mut sc = gas(300, 0.4, 0.6, 0.5, coulomb(1.0e4, 1.0e4, 0.5, 0.0), 13);
+    let mut p = *sc.params();
+    p.skin = 0.1;
+    sc.set_params(p).unwrap();
+    sc.set_velocity_gradient(Mat2::identity() * -0.2).unwrap();
+    let dt = sc.default_time_step();
+    let mut rebuilds = 0;
+    for _ in 0..2600 {
+        rebuilds += sc.step(dt).unwrap().rebuilt as usize;
+    }
+    sc.set_velocity_gradient(Mat2::new(0.0, 0.3, 0.0, 0.0))
+        .unwrap();
+    for _ in 0..1000 {
+        rebuilds += sc.step(dt).unwrap().rebuilt as usize;
+    }
+    sc.set_velocity_gradient(Mat2::zeros()).unwrap();
+    p.damping.local = 0.3;
+    sc.set_params(p).unwrap();
+    for _ in 0..500 {
+        rebuilds += sc.step(dt).unwrap().rebuilt as usize;
+    }
+    assert!(rebuilds > 20 && sc.last_stats().contacts > 200);
+    // Recorded before the undamped laws were stepped with the dashpot
+    // compiled out, which left it unchanged.
+    check("undamped_frictional_shear", &sc, 0x2832_1234_b31e_99cc);
 }
 
 /// A frictionless elastic gas with random velocities.
