@@ -4,7 +4,10 @@
 //! 4000 2000, the bench's skin 0.1), in blocks of one `Scene::run` each
 //! (`DEM2D_STEP=1`: `Scene::step` one by one; `DEM2D_ZETA=z`: the timed
 //! steps with normal damping ratio `z`, e.g. 0 for the undamped law of the
-//! LAMMPS comparison). Prints the median (and the fastest) time per step over five
+//! LAMMPS comparison; `DEM2D_LANES=1|2|4`: the pair loop's roots and
+//! normals that many at a time, `DEM2D_LANES=ab`: blocks alternately two
+//! and four at a time, which gives the same bits, so each pair of blocks
+//! does the same work and the host's drift cancels in their ratio). Prints the median (and the fastest) time per step over five
 //! blocks (time on a CPU, not waiting for one, where Linux says it),
 //! the particle-steps per second and the number of pair-list rebuilds.
 //!
@@ -16,6 +19,7 @@
 mod common;
 
 use dem2d::geom::Real;
+use dem2d::lanes::Lanes;
 use dem2d::scene::{ContactModel, Scene};
 use std::time::Instant;
 
@@ -43,6 +47,37 @@ fn run(sc: &mut Scene, dt: Real, steps: usize) -> usize {
     } else {
         sc.run(dt, steps).expect("run").rebuilds
     }
+}
+
+/// Blocks of `steps / 40` steps, alternately two and four lanes at a
+/// time; prints the median wall time per step of each (the CPU clock
+/// ticks too coarsely for short blocks) and the median of the ratios of
+/// neighbouring blocks.
+fn alternate(sc: &mut Scene, dt: Real, steps: usize) {
+    let block = (steps / 40).max(1);
+    let (mut two, mut four, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..20 {
+        let mut t = [0.0; 2];
+        for (k, l) in [Lanes::Two, Lanes::Four].into_iter().enumerate() {
+            sc.set_lanes(l).expect("lanes");
+            let t0 = Instant::now();
+            run(sc, dt, block);
+            t[k] = t0.elapsed().as_secs_f64() / block as f64;
+        }
+        two.push(t[0]);
+        four.push(t[1]);
+        ratio.push(t[1] / t[0]);
+    }
+    let med = |v: &mut Vec<f64>| {
+        v.sort_by(|a, b| a.total_cmp(b));
+        v[v.len() / 2]
+    };
+    println!(
+        "lanes two {:.1} us/step, four {:.1} us/step, median ratio four/two {:.3} (20 pairs of {block} steps)",
+        med(&mut two) * 1e6,
+        med(&mut four) * 1e6,
+        med(&mut ratio)
+    );
 }
 
 fn main() {
@@ -74,8 +109,21 @@ fn main() {
         }
         sc.set_params(p).expect("damping ratio");
     }
+    let lanes_ab = std::env::var("DEM2D_LANES").ok();
+    let width = |s: &str| match s {
+        "1" => Lanes::One,
+        "2" => Lanes::Two,
+        _ => Lanes::Four,
+    };
+    if let Some(w) = lanes_ab.as_deref().filter(|s| *s != "ab") {
+        sc.set_lanes(width(w)).expect("lanes");
+    }
     let dt = sc.default_time_step();
     sc.step(dt).expect("step");
+    if lanes_ab.as_deref() == Some("ab") {
+        alternate(&mut sc, dt, steps);
+        return;
+    }
     // Five blocks: long enough that the tick-granular CPU clock (a few ms)
     // does not show.
     let block = (steps / 5).max(1);

@@ -15,7 +15,8 @@
 //! `dv . t - rho_i w_i - rho_j w_j`.
 
 use crate::contact::{ContactKinematics, ContactLaw};
-use crate::geom::{sqrt, sqrt_pair, Mat2, Real, Shift, Vec2};
+use crate::geom::{sqrt, Mat2, Real, Shift, Vec2};
+use crate::lanes::{Columns, Lanes, CHUNK};
 use crate::status::{Result, Status};
 use crate::wall::Wall;
 
@@ -122,10 +123,11 @@ pub fn pair_forces<L: ContactLaw>(
         force,
         torque,
     };
+    let lanes = Lanes::baseline();
     if fr.l == Mat2::zeros() {
-        pair_loop::<L, false, false, false>(law, b, fr, io)
+        pair_loop::<L, false, false, false>(law, b, fr, io, lanes)
     } else {
-        pair_loop::<L, false, false, true>(law, b, fr, io)
+        pair_loop::<L, false, false, true>(law, b, fr, io, lanes)
     }
 }
 
@@ -135,7 +137,8 @@ pub fn pair_forces<L: ContactLaw>(
 /// when given (no copy between the buffers of a transactional step),
 /// otherwise from `hist` itself. With `stats` the force magnitudes are
 /// summed from `pair_force` after the loop, off its critical path
-/// ([`crate::geom::sum_of_norms`]); otherwise `force_sum` is 0.
+/// ([`crate::geom::sum_of_norms`]); otherwise `force_sum` is 0. The roots
+/// and normals are taken `lanes` at a time (from [`Lanes::detect`]).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces_listed<L: ContactLaw>(
     law: &L,
@@ -150,6 +153,7 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     force: &mut [Vec2],
     torque: &mut [Real],
     stats: bool,
+    lanes: Lanes,
 ) -> Result<ForceStats> {
     if consts.len() < pairs.len() || pair_force.len() < pairs.len() {
         return Err(Status::LengthMismatch);
@@ -171,10 +175,10 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     }
     let affine = fr.l != Mat2::zeros();
     let mut st = match (hist_old.is_some(), affine) {
-        (true, true) => pair_loop::<L, true, true, true>(law, b, fr, io)?,
-        (true, false) => pair_loop::<L, true, true, false>(law, b, fr, io)?,
-        (false, true) => pair_loop::<L, false, true, true>(law, b, fr, io)?,
-        (false, false) => pair_loop::<L, false, true, false>(law, b, fr, io)?,
+        (true, true) => pair_loop::<L, true, true, true>(law, b, fr, io, lanes)?,
+        (true, false) => pair_loop::<L, true, true, false>(law, b, fr, io, lanes)?,
+        (false, true) => pair_loop::<L, false, true, true>(law, b, fr, io, lanes)?,
+        (false, false) => pair_loop::<L, false, true, false>(law, b, fr, io, lanes)?,
     };
     if stats {
         // Pairs apart hold zeros, which add nothing.
@@ -183,29 +187,12 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     Ok(st)
 }
 
-/// Pairs per chunk of the three-pass pair loop.
-const CHUNK: usize = 32;
-const _: () = assert!(CHUNK.is_power_of_two());
-
-/// One pair after the distance pass: only what the pass computed (the
-/// indices and radii are read again in pass 2, from lines pass 1 has just
-/// brought in), so that a pair costs three stores, not seven.
-#[derive(Clone, Copy, Default)]
-struct Candidate {
-    p: usize,
-    bx: Real,
-    by: Real,
-    d2: Real,
-}
-
 /// The geometry of one touching pair, for the law's pass.
 #[derive(Clone, Copy, Default)]
 struct Geometry {
     p: usize,
     /// The pair's `[i, j]`, as listed.
     ij: [u32; 2],
-    nx: Real,
-    ny: Real,
     delta: Real,
     rho_i: Real,
     rho_j: Real,
@@ -243,6 +230,7 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
     b: &Bodies,
     fr: &Frame,
     io: PairIo,
+    lanes: Lanes,
 ) -> Result<ForceStats> {
     const { assert!(L::HISTORY <= MAX_HISTORY) };
     let hl = L::HISTORY;
@@ -284,10 +272,12 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
     // touch), geometry of the touching ones (the root and the divisions),
     // then the law and the forces, which so never wait on those long
     // latencies.
-    let mut cand = [Candidate::default(); CHUNK];
+    // A candidate is its pair index and a column entry (branch vector and
+    // squared distance; only what pass 1 computed: the indices and radii
+    // are read again in pass 2, from lines pass 1 has just brought in).
+    let mut cand = [0usize; CHUNK];
+    let mut cols = Columns::new();
     let mut geo = [Geometry::default(); CHUNK];
-    // The branch vectors of `geo`, for the affine term only.
-    let mut branch = [[0.0; 2]; CHUNK];
     let mut p0 = 0;
     while p0 < np {
         let p1 = (p0 + CHUNK).min(np);
@@ -324,7 +314,9 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
             #[allow(clippy::neg_cmp_op_on_partial_ord)]
             let touching = !(d2 >= rs * rs);
             // `nc < CHUNK` always; the mask only spares the bounds check.
-            cand[nc & (CHUNK - 1)] = Candidate { p, bx, by, d2 };
+            let c = nc & (CHUNK - 1);
+            cand[c] = p;
+            (cols.bx[c], cols.by[c], cols.d2[c]) = (bx, by, d2);
             nc += touching as usize;
             pair_force[p] = [0.0, 0.0];
             // The scene's histories go to a buffer of their own, so every
@@ -335,66 +327,49 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
                 }
             }
         }
-        // Pass 2, the geometry of the touching pairs: roots two at a time,
-        // divisions independent from pair to pair, so that the processor
-        // overlaps their latencies.
-        let mut nt = 0;
-        macro_rules! geometry {
-            ($c:expr, $d:expr) => {{
-                let Candidate { p, bx, by, d2: _ } = $c;
-                // Checked against the body count in pass 1.
-                let ij = pairs[p];
-                let (ri, rj) = (radius[ij[0] as usize], radius[ij[1] as usize]);
-                let d: Real = $d;
-                let delta = (ri + rj) - d;
-                let rmin = if ri < rj { ri } else { rj };
-                if d == 0.0 {
+        // Pass 2, the geometry of the touching pairs: the roots and the
+        // normals several lanes at a time (the divider is the limit here),
+        // then the overlaps and lever arms.
+        cols.roots_and_normals(nc, lanes);
+        for (k, g) in geo[..nc].iter_mut().enumerate() {
+            let p = cand[k];
+            // Checked against the body count in pass 1.
+            let ij = pairs[p];
+            let (ri, rj) = (radius[ij[0] as usize], radius[ij[1] as usize]);
+            let d = cols.d[k];
+            let delta = (ri + rj) - d;
+            let rmin = if ri < rj { ri } else { rj };
+            if d == 0.0 {
+                return Err(Status::OverlapTooLarge);
+            }
+            if !below_ratio(delta, rmin, st.max_overlap_ratio) {
+                let ratio = delta / rmin;
+                if ratio > fr.max_overlap_fraction {
                     return Err(Status::OverlapTooLarge);
                 }
-                if !below_ratio(delta, rmin, st.max_overlap_ratio) {
-                    let ratio = delta / rmin;
-                    if ratio > fr.max_overlap_fraction {
-                        return Err(Status::OverlapTooLarge);
-                    }
-                    if ratio > st.max_overlap_ratio {
-                        st.max_overlap_ratio = ratio;
-                    }
+                if ratio > st.max_overlap_ratio {
+                    st.max_overlap_ratio = ratio;
                 }
-                if AFFINE {
-                    branch[nt & (CHUNK - 1)] = [bx, by];
-                }
-                geo[nt] = Geometry {
-                    p,
-                    ij,
-                    nx: bx / d,
-                    ny: by / d,
-                    delta,
-                    rho_i: ri - 0.5 * delta,
-                    rho_j: rj - 0.5 * delta,
-                };
-                nt += 1;
-            }};
-        }
-        let mut two = cand[..nc].chunks_exact(2);
-        for c in &mut two {
-            let (da, db) = sqrt_pair(c[0].d2, c[1].d2);
-            geometry!(c[0], da);
-            geometry!(c[1], db);
-        }
-        for c in two.remainder() {
-            geometry!(*c, sqrt(c.d2));
+            }
+            *g = Geometry {
+                p,
+                ij,
+                delta,
+                rho_i: ri - 0.5 * delta,
+                rho_j: rj - 0.5 * delta,
+            };
         }
         // Pass 3: the law and the forces.
-        for (g, &[bx, by]) in geo[..nt].iter().zip(&branch) {
+        for (k, g) in geo[..nc].iter().enumerate() {
             let Geometry {
                 p,
                 ij: [i, j],
-                nx,
-                ny,
                 delta,
                 rho_i,
                 rho_j,
             } = *g;
+            let (nx, ny) = (cols.nx[k], cols.ny[k]);
+            let (bx, by) = (cols.bx[k], cols.by[k]);
             // t = perp(n) = (-ny, nx).
             let (i, j) = (i as usize, j as usize);
             // Both were checked in pass 1; tested again here (predictably)

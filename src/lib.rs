@@ -35,6 +35,7 @@ pub mod forces;
 pub mod geom;
 pub mod graph;
 pub mod integrate;
+pub mod lanes;
 pub mod neighbor;
 pub mod protocol;
 pub mod scene;

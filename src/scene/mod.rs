@@ -33,6 +33,7 @@ pub use step::{RunError, RunStats, StepStats};
 use crate::arena::Arena;
 use crate::cell::Cell;
 use crate::geom::{inverse, Mat2, Real, Shift, Vec2};
+use crate::lanes::Lanes;
 use crate::status::{Result, Status};
 use crate::wall::Wall;
 
@@ -249,6 +250,9 @@ pub struct Scene<'a> {
     wall_shift: Real,
     r_max: Real,
     last: StepStats,
+    /// The pair loop's width for roots and normals (the processor's, found
+    /// when the scene is made; every width gives the same bits).
+    lanes: Lanes,
     #[cfg(feature = "alloc")]
     owned: Option<Owned>,
 }
@@ -300,6 +304,7 @@ impl<'a> Scene<'a> {
             wall_shift: 0.0,
             r_max: 0.0,
             last: StepStats::default(),
+            lanes: Lanes::detect(),
             #[cfg(feature = "alloc")]
             owned: None,
         })
@@ -399,6 +404,29 @@ impl<'a> Scene<'a> {
     /// The step parameters.
     pub fn params(&self) -> &StepParams {
         &self.params
+    }
+
+    /// How many roots and normals the pair loop takes at once: the widest
+    /// the processor has, found when the scene was made.
+    pub fn lanes(&self) -> Lanes {
+        self.lanes
+    }
+
+    /// Sets the width of [`Scene::lanes`], for comparisons: every width
+    /// gives the same bits. `InvalidArgument` for a width the processor
+    /// does not have ([`Lanes::detect`]).
+    pub fn set_lanes(&mut self, lanes: Lanes) -> Result<()> {
+        let widest = Lanes::detect();
+        let ok = match lanes {
+            Lanes::One => true,
+            Lanes::Two => widest != Lanes::One,
+            Lanes::Four => widest == Lanes::Four,
+        };
+        if !ok {
+            return Err(Status::InvalidArgument);
+        }
+        self.lanes = lanes;
+        Ok(())
     }
 
     /// Replaces the step parameters. The contact model may change only to

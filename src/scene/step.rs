@@ -378,7 +378,7 @@ impl<'a> Scene<'a> {
                     hl,
                     f_tmp.0,
                     f_tmp.1,
-                    stats,
+                    (stats, self.lanes),
                 )?
             };
         }
@@ -738,7 +738,7 @@ fn run_laws<L: ContactLaw>(
     hl: usize,
     force: &mut [Vec2],
     torque: &mut [Real],
-    stats: bool,
+    (stats, lanes): (bool, crate::lanes::Lanes),
 ) -> Result<(ForceStats, ForceStats)> {
     let np = list.0.len();
     let fs = pair_forces_listed(
@@ -754,6 +754,7 @@ fn run_laws<L: ContactLaw>(
         force,
         torque,
         stats,
+        lanes,
     )?;
     let nwp = wpairs.len();
     let ws = wall_forces(
@@ -836,6 +837,40 @@ mod tests {
                 assert!(d > 0.0);
             }
             assert!(rebuilds > 5, "{rebuilds} rebuilds");
+        }
+    }
+
+    /// Every width of the pair loop's roots and normals steps a scene to
+    /// the same bits, in a still and in a compressing cell.
+    #[test]
+    fn every_lane_width_gives_the_same_bits() {
+        use crate::lanes::Lanes;
+        use alloc::vec::Vec;
+        for l in [Mat2::zeros(), Mat2::new(-0.2, 0.05, 0.0, -0.1)] {
+            let mut states = Vec::new();
+            for lanes in [Lanes::One, Lanes::baseline(), Lanes::detect()] {
+                let mut sc = gas(l);
+                sc.set_lanes(lanes).unwrap();
+                assert_eq!(sc.lanes(), lanes);
+                let dt = 0.2 * sc.critical_time_step();
+                let mut contacts = 0;
+                for _ in 0..1500 {
+                    contacts += sc.step(dt).unwrap().contacts;
+                }
+                assert!(contacts > 1000, "{contacts} contacts");
+                let bits = |v: &[Vec2]| -> Vec<u64> {
+                    v.iter()
+                        .flat_map(|a| [a.x.to_bits(), a.y.to_bits()])
+                        .collect()
+                };
+                states.push((
+                    bits(sc.positions()),
+                    bits(sc.velocities()),
+                    bits(sc.forces()),
+                    sc.spins().iter().map(|w| w.to_bits()).collect::<Vec<_>>(),
+                ));
+            }
+            assert!(states.windows(2).all(|w| w[0] == w[1]));
         }
     }
 }
