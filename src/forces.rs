@@ -123,11 +123,10 @@ pub fn pair_forces<L: ContactLaw>(
         force,
         torque,
     };
-    let lanes = Lanes::baseline();
     if fr.l == Mat2::zeros() {
-        pair_loop::<L, false, false, false>(law, b, fr, io, lanes)
+        pair_loop::<L, false, false, false, false>(law, b, fr, io)
     } else {
-        pair_loop::<L, false, false, true>(law, b, fr, io, lanes)
+        pair_loop::<L, false, false, true, false>(law, b, fr, io)
     }
 }
 
@@ -174,11 +173,21 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
         }
     }
     let affine = fr.l != Mat2::zeros();
-    let mut st = match (hist_old.is_some(), affine) {
-        (true, true) => pair_loop::<L, true, true, true>(law, b, fr, io, lanes)?,
-        (true, false) => pair_loop::<L, true, true, false>(law, b, fr, io, lanes)?,
-        (false, true) => pair_loop::<L, false, true, true>(law, b, fr, io, lanes)?,
-        (false, false) => pair_loop::<L, false, true, false>(law, b, fr, io, lanes)?,
+    let split = hist_old.is_some();
+    #[cfg(target_arch = "x86_64")]
+    if lanes == Lanes::Four {
+        // SAFETY: `Four` comes from `Lanes::detect` only, which found AVX.
+        let mut st = unsafe { listed_avx(law, b, fr, io, split, affine)? };
+        if stats {
+            st.force_sum = crate::geom::sum_of_norms(&pair_force[..pairs.len()]);
+        }
+        return Ok(st);
+    }
+    let mut st = match (split, affine) {
+        (true, true) => pair_loop::<L, true, true, true, false>(law, b, fr, io)?,
+        (true, false) => pair_loop::<L, true, true, false, false>(law, b, fr, io)?,
+        (false, true) => pair_loop::<L, false, true, true, false>(law, b, fr, io)?,
+        (false, false) => pair_loop::<L, false, true, false, false>(law, b, fr, io)?,
     };
     if stats {
         // Pairs apart hold zeros, which add nothing.
@@ -187,12 +196,38 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     Ok(st)
 }
 
+/// The scene's pair loops compiled for AVX, so that the four-lane roots
+/// and normals are inlined: a call inside the loop would make it keep its
+/// values where the call cannot clobber them (the stack, for the floating
+/// point ones). The other instructions are the same operations in another
+/// encoding, so the results are the same bits. The caller makes sure the
+/// processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn listed_avx<L: ContactLaw>(
+    law: &L,
+    b: &Bodies,
+    fr: &Frame,
+    io: PairIo,
+    split: bool,
+    affine: bool,
+) -> Result<ForceStats> {
+    match (split, affine) {
+        (true, true) => pair_loop::<L, true, true, true, true>(law, b, fr, io),
+        (true, false) => pair_loop::<L, true, true, false, true>(law, b, fr, io),
+        (false, true) => pair_loop::<L, false, true, true, true>(law, b, fr, io),
+        (false, false) => pair_loop::<L, false, true, false, true>(law, b, fr, io),
+    }
+}
+
 /// The geometry of one touching pair, for the law's pass.
 #[derive(Clone, Copy, Default)]
 struct Geometry {
     p: usize,
     /// The pair's `[i, j]`, as listed.
     ij: [u32; 2],
+    nx: Real,
+    ny: Real,
     delta: Real,
     rho_i: Real,
     rho_j: Real,
@@ -215,7 +250,9 @@ struct PairIo<'a, 'b> {
 /// `consts` and the caller sums the force magnitudes; otherwise the law
 /// computes the constants and the loop sums the force magnitudes itself.
 /// Without `AFFINE` the cell's velocity gradient is zero and its term of
-/// the relative velocity, `L b`, is left out (it would add zeros).
+/// the relative velocity, `L b`, is left out (it would add zeros). With
+/// `WIDE` (only inside [`listed_avx`]) the roots and normals are taken four
+/// at a time, otherwise [`Lanes::baseline`] at a time.
 ///
 /// Every array is cut to the length the loop indexes and every pair index
 /// is checked against the body count in pass 1. Each contact updates the
@@ -225,12 +262,17 @@ struct PairIo<'a, 'b> {
 /// mispredicted about once per disk and step (docs/PERFORMANCE.md, fifth
 /// round).
 #[inline(always)]
-fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: bool>(
+fn pair_loop<
+    L: ContactLaw,
+    const SPLIT: bool,
+    const SCENE: bool,
+    const AFFINE: bool,
+    const WIDE: bool,
+>(
     law: &L,
     b: &Bodies,
     fr: &Frame,
     io: PairIo,
-    lanes: Lanes,
 ) -> Result<ForceStats> {
     const { assert!(L::HISTORY <= MAX_HISTORY) };
     let hl = L::HISTORY;
@@ -316,7 +358,7 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
             // `nc < CHUNK` always; the mask only spares the bounds check.
             let c = nc & (CHUNK - 1);
             cand[c] = p;
-            (cols.bx[c], cols.by[c], cols.d2[c]) = (bx, by, d2);
+            (cols.b[c], cols.d2[c]) = ([bx, by], d2);
             nc += touching as usize;
             pair_force[p] = [0.0, 0.0];
             // The scene's histories go to a buffer of their own, so every
@@ -330,7 +372,16 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
         // Pass 2, the geometry of the touching pairs: the roots and the
         // normals several lanes at a time (the divider is the limit here),
         // then the overlaps and lever arms.
-        cols.roots_and_normals(nc, lanes);
+        #[cfg(target_arch = "x86_64")]
+        if WIDE {
+            // SAFETY: a `WIDE` loop runs inside `listed_avx` only, whose
+            // callers found AVX.
+            unsafe { cols.four(nc) }
+        } else {
+            cols.roots_and_normals(nc, Lanes::baseline());
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        cols.roots_and_normals(nc, Lanes::baseline());
         for (k, g) in geo[..nc].iter_mut().enumerate() {
             let p = cand[k];
             // Checked against the body count in pass 1.
@@ -351,25 +402,28 @@ fn pair_loop<L: ContactLaw, const SPLIT: bool, const SCENE: bool, const AFFINE: 
                     st.max_overlap_ratio = ratio;
                 }
             }
+            let [nx, ny] = cols.n[k];
             *g = Geometry {
                 p,
                 ij,
+                nx,
+                ny,
                 delta,
                 rho_i: ri - 0.5 * delta,
                 rho_j: rj - 0.5 * delta,
             };
         }
         // Pass 3: the law and the forces.
-        for (k, g) in geo[..nc].iter().enumerate() {
+        for (g, &[bx, by]) in geo[..nc].iter().zip(&cols.b) {
             let Geometry {
                 p,
                 ij: [i, j],
+                nx,
+                ny,
                 delta,
                 rho_i,
                 rho_j,
             } = *g;
-            let (nx, ny) = (cols.nx[k], cols.ny[k]);
-            let (bx, by) = (cols.bx[k], cols.by[k]);
             // t = perp(n) = (-ny, nx).
             let (i, j) = (i as usize, j as usize);
             // Both were checked in pass 1; tested again here (predictably)

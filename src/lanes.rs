@@ -82,36 +82,33 @@ unsafe fn xcr0() -> u64 {
 pub(crate) const CHUNK: usize = 32;
 const _: () = assert!(CHUNK.is_power_of_two() && CHUNK % 4 == 0);
 
-/// The touching pairs of one chunk of the pair loop, as columns: the
-/// branch vectors and squared distances in, the distances and normals out.
+/// The touching pairs of one chunk of the pair loop: the branch vectors
+/// and squared distances in, the distances and normals out. Vectors stay
+/// pairs of neighbouring values, as the loops around read and write them
+/// (one 16-byte access each).
 pub(crate) struct Columns {
-    pub bx: [Real; CHUNK],
-    pub by: [Real; CHUNK],
+    pub b: [[Real; 2]; CHUNK],
     pub d2: [Real; CHUNK],
     pub d: [Real; CHUNK],
-    pub nx: [Real; CHUNK],
-    pub ny: [Real; CHUNK],
+    pub n: [[Real; 2]; CHUNK],
 }
 
 impl Columns {
     /// All zeros.
     pub const fn new() -> Columns {
         Columns {
-            bx: [0.0; CHUNK],
-            by: [0.0; CHUNK],
+            b: [[0.0; 2]; CHUNK],
             d2: [0.0; CHUNK],
             d: [0.0; CHUNK],
-            nx: [0.0; CHUNK],
-            ny: [0.0; CHUNK],
+            n: [[0.0; 2]; CHUNK],
         }
     }
 
-    /// `d = sqrt(d2)`, `nx = bx / d`, `ny = by / d` for the first `len`
-    /// entries (`len <= CHUNK`); entries up to the next multiple of the
-    /// lane count are computed too, from whatever they hold.
+    /// `d = sqrt(d2)` and `n = b / d` for the first `len` entries
+    /// (`len <= CHUNK`); entries up to the next multiple of the lane count
+    /// are computed too, from whatever they hold.
     #[inline(always)]
     pub fn roots_and_normals(&mut self, len: usize, lanes: Lanes) {
-        let len = len.min(CHUNK);
         match lanes {
             // SAFETY: `Four` comes from `Lanes::detect` only, which found
             // AVX.
@@ -126,55 +123,64 @@ impl Columns {
     /// One lane at a time.
     #[inline(always)]
     fn one(&mut self, len: usize) {
-        for k in 0..len {
+        for k in 0..len.min(CHUNK) {
             let d = crate::geom::sqrt(self.d2[k]);
             self.d[k] = d;
-            self.nx[k] = self.bx[k] / d;
-            self.ny[k] = self.by[k] / d;
+            self.n[k] = [self.b[k][0] / d, self.b[k][1] / d];
         }
     }
 
-    /// Two lanes (SSE2).
+    /// Two lanes (SSE2): two roots, then each normal in one division.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn two(&mut self, len: usize) {
-        use core::arch::x86_64::{_mm_div_pd, _mm_loadu_pd, _mm_sqrt_pd, _mm_storeu_pd};
+        use core::arch::x86_64::{
+            _mm_div_pd, _mm_loadu_pd, _mm_sqrt_pd, _mm_storeu_pd, _mm_unpackhi_pd, _mm_unpacklo_pd,
+        };
         let mut k = 0;
         while k < len {
-            let r = k..k + 2;
             // SAFETY: SSE2 is part of the x86-64 baseline; every pointer is
-            // to two values of a slice of length two.
+            // to two values of an array of two or a slice of length two.
             unsafe {
-                let d = _mm_sqrt_pd(_mm_loadu_pd(self.d2[r.clone()].as_ptr()));
-                _mm_storeu_pd(self.d[r.clone()].as_mut_ptr(), d);
-                let nx = _mm_div_pd(_mm_loadu_pd(self.bx[r.clone()].as_ptr()), d);
-                _mm_storeu_pd(self.nx[r.clone()].as_mut_ptr(), nx);
-                let ny = _mm_div_pd(_mm_loadu_pd(self.by[r.clone()].as_ptr()), d);
-                _mm_storeu_pd(self.ny[r].as_mut_ptr(), ny);
+                let d = _mm_sqrt_pd(_mm_loadu_pd(self.d2[k..k + 2].as_ptr()));
+                _mm_storeu_pd(self.d[k..k + 2].as_mut_ptr(), d);
+                for (m, dd) in [(k, _mm_unpacklo_pd(d, d)), (k + 1, _mm_unpackhi_pd(d, d))] {
+                    let n = _mm_div_pd(_mm_loadu_pd(self.b[m].as_ptr()), dd);
+                    _mm_storeu_pd(self.n[m].as_mut_ptr(), n);
+                }
             }
             k += 2;
         }
     }
 
-    /// Four lanes (AVX). The caller makes sure the processor has AVX.
+    /// Four lanes (AVX): four roots, then two normals per division. The
+    /// caller makes sure the processor has AVX.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn four(&mut self, len: usize) {
+    #[inline]
+    pub(crate) unsafe fn four(&mut self, len: usize) {
         use core::arch::x86_64::{
-            _mm256_div_pd, _mm256_loadu_pd, _mm256_sqrt_pd, _mm256_storeu_pd,
+            _mm256_div_pd, _mm256_loadu_pd, _mm256_permute2f128_pd, _mm256_sqrt_pd,
+            _mm256_storeu_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd,
         };
         let mut k = 0;
         while k < len {
-            let r = k..k + 4;
             // SAFETY: every pointer is to four values of a slice of length
-            // four; AVX is enabled for this function.
+            // four (two pairs of neighbouring vectors); AVX is enabled for
+            // this function.
             unsafe {
-                let d = _mm256_sqrt_pd(_mm256_loadu_pd(self.d2[r.clone()].as_ptr()));
-                _mm256_storeu_pd(self.d[r.clone()].as_mut_ptr(), d);
-                let nx = _mm256_div_pd(_mm256_loadu_pd(self.bx[r.clone()].as_ptr()), d);
-                _mm256_storeu_pd(self.nx[r.clone()].as_mut_ptr(), nx);
-                let ny = _mm256_div_pd(_mm256_loadu_pd(self.by[r.clone()].as_ptr()), d);
-                _mm256_storeu_pd(self.ny[r].as_mut_ptr(), ny);
+                let d = _mm256_sqrt_pd(_mm256_loadu_pd(self.d2[k..k + 4].as_ptr()));
+                _mm256_storeu_pd(self.d[k..k + 4].as_mut_ptr(), d);
+                // [d0 d0 d2 d2] and [d1 d1 d3 d3], then [d0 d0 d1 d1] and
+                // [d2 d2 d3 d3].
+                let (lo, hi) = (_mm256_unpacklo_pd(d, d), _mm256_unpackhi_pd(d, d));
+                let d01 = _mm256_permute2f128_pd::<0x20>(lo, hi);
+                let d23 = _mm256_permute2f128_pd::<0x31>(lo, hi);
+                for (m, dd) in [(k, d01), (k + 2, d23)] {
+                    let b = _mm256_loadu_pd(self.b[m..m + 2].as_flattened().as_ptr());
+                    let n = _mm256_div_pd(b, dd);
+                    _mm256_storeu_pd(self.n[m..m + 2].as_flattened_mut().as_mut_ptr(), n);
+                }
             }
             k += 4;
         }
@@ -196,9 +202,8 @@ mod tests {
         for len in 0..=CHUNK {
             let mut c = Columns::new();
             for k in 0..CHUNK {
-                c.bx[k] = rng.uniform() - 0.5;
-                c.by[k] = rng.uniform() - 0.5;
-                c.d2[k] = c.bx[k] * c.bx[k] + c.by[k] * c.by[k];
+                c.b[k] = [rng.uniform() - 0.5, rng.uniform() - 0.5];
+                c.d2[k] = c.b[k][0] * c.b[k][0] + c.b[k][1] * c.b[k][1];
             }
             for &w in &widths {
                 let mut cw = Columns { ..c };
@@ -206,8 +211,8 @@ mod tests {
                 for k in 0..len {
                     let d = crate::geom::sqrt(c.d2[k]);
                     assert_eq!(cw.d[k].to_bits(), d.to_bits(), "{w:?} {len} {k}");
-                    assert_eq!(cw.nx[k].to_bits(), (c.bx[k] / d).to_bits());
-                    assert_eq!(cw.ny[k].to_bits(), (c.by[k] / d).to_bits());
+                    assert_eq!(cw.n[k][0].to_bits(), (c.b[k][0] / d).to_bits());
+                    assert_eq!(cw.n[k][1].to_bits(), (c.b[k][1] / d).to_bits());
                 }
             }
         }
