@@ -174,16 +174,13 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     }
     let affine = fr.l != Mat2::zeros();
     let split = hist_old.is_some();
-    #[cfg(target_arch = "x86_64")]
-    if lanes == Lanes::Four {
-        // SAFETY: `Four` comes from `Lanes::detect` only, which found AVX.
-        let mut st = unsafe { listed_avx(law, b, fr, io, split, affine)? };
-        if stats {
-            st.force_sum = crate::geom::sum_of_norms(&pair_force[..pairs.len()]);
-        }
-        return Ok(st);
-    }
+    // Elsewhere only one width exists.
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = lanes;
     let mut st = match (split, affine) {
+        // SAFETY: `Four` comes from `Lanes::detect` only, which found AVX.
+        #[cfg(target_arch = "x86_64")]
+        _ if lanes == Lanes::Four => unsafe { listed_avx(law, b, fr, io, split, affine)? },
         (true, true) => pair_loop::<L, true, true, true, false>(law, b, fr, io)?,
         (true, false) => pair_loop::<L, true, true, false, false>(law, b, fr, io)?,
         (false, true) => pair_loop::<L, false, true, true, false>(law, b, fr, io)?,

@@ -161,50 +161,45 @@ impl LinearCoulomb {
     }
 }
 
-/// A linear law whose damping ratio is zero, with its dashpot compiled
-/// out: a scene steps with it when the ratio is 0, so that its force loop
-/// neither reads the pair constants nor selects away a zero dashpot force.
-/// The forces are those of the law itself, bit for bit (its dashpot term
-/// is skipped at a ratio of 0 too).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Elastic<L>(pub L);
+/// A law whose dashpot can be compiled out, for [`Elastic`].
+pub(crate) trait Undamped: ContactLaw {
+    /// [`ContactLaw::force`] with the dashpot left out: the force itself
+    /// where the damping ratio is 0.
+    fn force_undamped(&self, k: &ContactKinematics, hist: &mut [Real]) -> ContactForce;
+}
 
-impl ContactLaw for Elastic<Frictionless> {
-    const HISTORY: usize = Frictionless::HISTORY;
-    const TANGENTIAL: bool = Frictionless::TANGENTIAL;
-
+impl Undamped for Frictionless {
     #[inline(always)]
-    fn force(&self, k: &ContactKinematics, _: &mut [Real]) -> ContactForce {
+    fn force_undamped(&self, k: &ContactKinematics, _: &mut [Real]) -> ContactForce {
         ContactForce {
-            normal: normal_force::<false>(self.0.kn, 0.0, k),
+            normal: normal_force::<false>(self.kn, self.damping_ratio, k),
             tangential: 0.0,
         }
     }
+}
 
+impl Undamped for LinearCoulomb {
     #[inline(always)]
-    fn pair_constant(&self, _: Real) -> Real {
-        0.0
-    }
-
-    fn stiffness(&self) -> (Real, Real) {
-        self.0.stiffness()
-    }
-
-    fn damping_ratio(&self) -> Real {
-        0.0
-    }
-
-    fn elastic_energy(&self, overlap: Real, hist: &[Real]) -> Real {
-        self.0.elastic_energy(overlap, hist)
+    fn force_undamped(&self, k: &ContactKinematics, hist: &mut [Real]) -> ContactForce {
+        self.force_with::<false>(k, hist)
     }
 }
 
-impl ContactLaw for Elastic<LinearCoulomb> {
-    const HISTORY: usize = LinearCoulomb::HISTORY;
+/// A law whose damping ratio is zero, with its dashpot compiled out: a
+/// scene steps with it when the ratio is 0, so that its force loop neither
+/// reads the pair constants nor selects away a zero dashpot force. The
+/// forces are those of the law itself, bit for bit (its dashpot term is
+/// skipped at a ratio of 0 too).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Elastic<L>(pub L);
+
+impl<L: Undamped> ContactLaw for Elastic<L> {
+    const HISTORY: usize = L::HISTORY;
+    const TANGENTIAL: bool = L::TANGENTIAL;
 
     #[inline(always)]
     fn force(&self, k: &ContactKinematics, hist: &mut [Real]) -> ContactForce {
-        self.0.force_with::<false>(k, hist)
+        self.0.force_undamped(k, hist)
     }
 
     #[inline(always)]
