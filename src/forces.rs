@@ -217,19 +217,6 @@ unsafe fn listed_avx<L: ContactLaw>(
     }
 }
 
-/// The geometry of one touching pair, for the law's pass.
-#[derive(Clone, Copy, Default)]
-struct Geometry {
-    p: usize,
-    /// The pair's `[i, j]`, as listed.
-    ij: [u32; 2],
-    nx: Real,
-    ny: Real,
-    delta: Real,
-    rho_i: Real,
-    rho_j: Real,
-}
-
 /// The arrays of one pair loop.
 struct PairIo<'a, 'b> {
     pairs: &'a [[u32; 2]],
@@ -308,15 +295,14 @@ fn pair_loop<
     let (l00, l01, l10, l11) = (fr.l[(0, 0)], fr.l[(0, 1)], fr.l[(1, 0)], fr.l[(1, 1)]);
     let mut st = ForceStats::default();
     // Pairs go in chunks through three passes: distances (which pairs
-    // touch), geometry of the touching ones (the root and the divisions),
-    // then the law and the forces, which so never wait on those long
+    // touch), the roots and divisions of the touching ones, then their
+    // overlaps, the law and the forces, which so never wait on those long
     // latencies.
     // A candidate is its pair index and a column entry (branch vector and
     // squared distance; only what pass 1 computed: the indices and radii
-    // are read again in pass 2, from lines pass 1 has just brought in).
+    // are read again in pass 3, from lines pass 1 has just brought in).
     let mut cand = [0usize; CHUNK];
     let mut cols = Columns::new();
-    let mut geo = [Geometry::default(); CHUNK];
     let mut p0 = 0;
     while p0 < np {
         let p1 = (p0 + CHUNK).min(np);
@@ -366,9 +352,8 @@ fn pair_loop<
                 }
             }
         }
-        // Pass 2, the geometry of the touching pairs: the roots and the
-        // normals several lanes at a time (the divider is the limit here),
-        // then the overlaps and lever arms.
+        // Pass 2, the roots and the normals of the touching pairs, several
+        // lanes at a time (the divider is the limit here).
         #[cfg(target_arch = "x86_64")]
         if WIDE {
             // SAFETY: a `WIDE` loop runs inside `listed_avx` only, whose
@@ -379,12 +364,25 @@ fn pair_loop<
         }
         #[cfg(not(target_arch = "x86_64"))]
         cols.roots_and_normals(nc, Lanes::baseline());
-        for (k, g) in geo[..nc].iter_mut().enumerate() {
+        // Pass 3: the overlaps and lever arms, the law and the forces.
+        let (cand, b, nrm, dist) = (&cand[..nc], &cols.b[..nc], &cols.n[..nc], &cols.d[..nc]);
+        for k in 0..nc {
             let p = cand[k];
-            // Checked against the body count in pass 1.
-            let ij = pairs[p];
-            let (ri, rj) = (radius[ij[0] as usize], radius[ij[1] as usize]);
-            let d = cols.d[k];
+            let [bx, by] = b[k];
+            let [nx, ny] = nrm[k];
+            let d = dist[k];
+            // Checked against the body count in pass 1; tested again here
+            // (predictably) so that the compiler drops the bounds checks of
+            // the accesses below, all to arrays of length `n` or `np`.
+            if p >= np {
+                return Err(Status::IndexOutOfRange);
+            }
+            let [i, j] = pairs[p];
+            let (i, j) = (i as usize, j as usize);
+            if i >= n || j >= n {
+                return Err(Status::IndexOutOfRange);
+            }
+            let (ri, rj) = (radius[i], radius[j]);
             let delta = (ri + rj) - d;
             let rmin = if ri < rj { ri } else { rj };
             if d == 0.0 {
@@ -399,36 +397,8 @@ fn pair_loop<
                     st.max_overlap_ratio = ratio;
                 }
             }
-            let [nx, ny] = cols.n[k];
-            *g = Geometry {
-                p,
-                ij,
-                nx,
-                ny,
-                delta,
-                rho_i: ri - 0.5 * delta,
-                rho_j: rj - 0.5 * delta,
-            };
-        }
-        // Pass 3: the law and the forces.
-        for (g, &[bx, by]) in geo[..nc].iter().zip(&cols.b) {
-            let Geometry {
-                p,
-                ij: [i, j],
-                nx,
-                ny,
-                delta,
-                rho_i,
-                rho_j,
-            } = *g;
+            let (rho_i, rho_j) = (ri - 0.5 * delta, rj - 0.5 * delta);
             // t = perp(n) = (-ny, nx).
-            let (i, j) = (i as usize, j as usize);
-            // Both were checked in pass 1; tested again here (predictably)
-            // so that the compiler drops the bounds checks of the accesses
-            // below, all to arrays of length `n` or `np`.
-            if i >= n || j >= n || p >= np {
-                return Err(Status::IndexOutOfRange);
-            }
             let (vi, vj) = (v[i], v[j]);
             let (mut dvx, mut dvy) = (vj.x - vi.x, vj.y - vi.y);
             if AFFINE {

@@ -2,7 +2,7 @@
 # dem2d beside LAMMPS (docs/PERFORMANCE.md, "dem2d beside LAMMPS").
 #
 # Installs LAMMPS (Debian package `lammps`, binary `lmp`) when it is missing,
-# builds examples/lammps_compare.rs in release and runs it with both engines
+# builds examples/lammps_compare in release and runs it with both engines
 # pinned to one core (DEM2D_CORE, default 0; OMP_NUM_THREADS=1). Writes
 #   docs/charts/lammps_compare.csv       medians and ratios per scene and size
 #   docs/charts/lammps_compare_runs.csv  every timed run

@@ -1,5 +1,5 @@
 //! The benchmark scenes of `benches/step.rs`, shared with
-//! `examples/lammps_compare.rs` and `examples/step_profile.rs`: periodic polydisperse assemblies (sizes
+//! `examples/lammps_compare` and `examples/step_profile.rs`: periodic polydisperse assemblies (sizes
 //! 0.45-1.40 D50, D50 = 1), a dense jammed packing and a dilute gas
 //! (packing fraction 0.80), frictional (mu = 0.5, kt = kn) or frictionless.
 #![allow(dead_code)]

@@ -59,6 +59,11 @@
 //!   --zeta 0.1                 normal damping ratio of the timed scenes
 //!                              and of the checks (0: undamped, where
 //!                              gran/hooke/history has dem2d's law too)
+//!   --interleave 0             K > 0: instead of the repeats, both engines
+//!                              take turns in K pairs of blocks of about
+//!                              --particle-steps each, one session each
+//!                              (see `interleave.rs`); --out gets the
+//!                              medians, <stem>_runs.csv every block
 //! ```
 //!
 //! LAMMPS styles: `granular` is `pair_style granular` with `hooke`,
@@ -72,8 +77,9 @@
 
 #![allow(missing_docs)]
 
-#[path = "../benches/common/mod.rs"]
+#[path = "../../benches/common/mod.rs"]
 mod common;
+mod interleave;
 
 use dem2d::cell::Cell;
 use dem2d::contact::LinearCoulomb;
@@ -130,6 +136,24 @@ struct Opts {
     agreement_max: usize,
     /// Normal damping ratio of the timed scenes and of the checks.
     zeta: Real,
+    /// Pairs of interleaved blocks (0: whole runs, repeated).
+    interleave: usize,
+}
+
+/// Prints the options block of this file's doc comment.
+fn print_usage() {
+    let doc = include_str!("main.rs");
+    let usage = doc
+        .lines()
+        .skip_while(|l| !l.starts_with("//! ```text"))
+        .skip(1)
+        .take_while(|l| !l.starts_with("//! ```"));
+    for l in usage {
+        println!(
+            "{}",
+            l.trim_start_matches("//!").strip_prefix(' ').unwrap_or("")
+        );
+    }
 }
 
 fn opts() -> Opts {
@@ -147,11 +171,16 @@ fn opts() -> Opts {
         tile_from: None,
         agreement_max: 100_000,
         zeta: ZETA,
+        interleave: 0,
     };
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut k = 0;
     while k < args.len() {
         let key = args[k].as_str();
+        if key == "--help" || key == "-h" {
+            print_usage();
+            std::process::exit(0);
+        }
         let val = args
             .get(k + 1)
             .unwrap_or_else(|| panic!("{key} needs a value"));
@@ -181,6 +210,7 @@ fn opts() -> Opts {
             "--tile-from" => o.tile_from = Some(val.parse().unwrap()),
             "--agreement-max" => o.agreement_max = val.parse().unwrap(),
             "--zeta" => o.zeta = val.parse().unwrap(),
+            "--interleave" => o.interleave = val.parse().unwrap(),
             _ => panic!("unknown option {key}"),
         }
         k += 2;
@@ -613,10 +643,19 @@ struct Lmp<'a> {
 }
 
 impl Lmp<'_> {
+    /// The input file: [`Lmp::setup`] and a run of `steps` steps.
     fn script(&self) -> String {
+        let mut s = self.setup();
+        writeln!(s, "run {}", self.steps).unwrap();
+        s
+    }
+
+    /// Everything of the input file but the run: the state, the styles,
+    /// the fixes and the output.
+    fn setup(&self) -> String {
         let mut s = String::new();
         let w = &mut s;
-        writeln!(w, "# written by examples/lammps_compare.rs").unwrap();
+        writeln!(w, "# written by examples/lammps_compare").unwrap();
         writeln!(w, "units lj\ndimension 2\natom_style sphere").unwrap();
         writeln!(w, "boundary p p p\ncomm_modify vel yes").unwrap();
         if self.every_step.is_some() {
@@ -679,7 +718,6 @@ impl Lmp<'_> {
             )
             .unwrap();
         }
-        writeln!(w, "run {}", self.steps).unwrap();
         s
     }
 
@@ -932,6 +970,14 @@ fn time_dem2d(
     let rss0 = memory_status("VmRSS:");
     let mut sc = s.scene(skin, zeta);
     sc.compute_forces().unwrap();
+    let (secs, cpu, rebuilds) = timed_steps(&mut sc, dt, steps, t_gas);
+    (secs, cpu, rebuilds, memory_status("VmRSS:") - rss0)
+}
+
+/// `steps` steps of `sc`, timed, with the gas rescaled to `t_gas` every
+/// [`RESCALE_EVERY`] steps (counted from the first of these steps). Returns
+/// `(wall seconds, CPU seconds, rebuilds)`.
+fn timed_steps(sc: &mut Scene, dt: Real, steps: u64, t_gas: Option<Real>) -> (f64, f64, u64) {
     let mut rebuilds = 0;
     let cpu = cpu_seconds();
     let t = Instant::now();
@@ -945,13 +991,11 @@ fn time_dem2d(
         done += k;
         if let Some(tg) = t_gas {
             if done % RESCALE_EVERY == 0 {
-                rescale(&mut sc, tg);
+                rescale(sc, tg);
             }
         }
     }
-    let secs = t.elapsed().as_secs_f64();
-    let cpu = cpu_seconds() - cpu;
-    (secs, cpu, rebuilds, memory_status("VmRSS:") - rss0)
+    (t.elapsed().as_secs_f64(), cpu_seconds() - cpu, rebuilds)
 }
 
 /// CPU seconds (user + system) this process has used, from
@@ -1174,6 +1218,10 @@ fn main() {
     }
     let (runs_path, agree_path) = siblings(&o.out);
     fs::write(&agree_path, &agree).unwrap();
+    if o.interleave > 0 {
+        interleave::run(&cases, &o, &o.out, &runs_path);
+        return;
+    }
 
     // Timing: the engines alternate within each repeat.
     let mut raw = String::from(
