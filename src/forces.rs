@@ -91,6 +91,23 @@ fn below_ratio(delta: Real, rmin: Real, max: Real) -> bool {
 /// support (checked when a law's loop is compiled).
 pub(crate) const MAX_HISTORY: usize = 4;
 
+/// The pair loop compiled for the run-time flags `(split, affine,
+/// weighted)`, with `SCENE` and `WIDE` given.
+macro_rules! pair_loop_for {
+    ($scene:literal, $wide:literal, $flags:expr, $args:tt) => {
+        match $flags {
+            (false, false, false) => pair_loop::<L, false, $scene, false, false, $wide> $args,
+            (false, false, true) => pair_loop::<L, false, $scene, false, true, $wide> $args,
+            (false, true, false) => pair_loop::<L, false, $scene, true, false, $wide> $args,
+            (false, true, true) => pair_loop::<L, false, $scene, true, true, $wide> $args,
+            (true, false, false) => pair_loop::<L, true, $scene, false, false, $wide> $args,
+            (true, false, true) => pair_loop::<L, true, $scene, false, true, $wide> $args,
+            (true, true, false) => pair_loop::<L, true, $scene, true, false, $wide> $args,
+            (true, true, true) => pair_loop::<L, true, $scene, true, true, $wide> $args,
+        }
+    };
+}
+
 /// Contact forces for a half pair list (each pair once).
 ///
 /// `pairs[p] = [i, j]` with image shift `shifts[p]`; histories are
@@ -123,11 +140,8 @@ pub fn pair_forces<L: ContactLaw>(
         force,
         torque,
     };
-    if fr.l == Mat2::zeros() {
-        pair_loop::<L, false, false, false, false>(law, b, fr, io)
-    } else {
-        pair_loop::<L, false, false, true, false>(law, b, fr, io)
-    }
+    let flags = (false, fr.l != Mat2::zeros(), fr.eval_weight != 0.0);
+    pair_loop_for!(false, false, flags, (law, b, fr, io))
 }
 
 /// The pair loop of a scene step: pair constants
@@ -167,24 +181,20 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
         force,
         torque,
     };
-    if let Some(old) = hist_old {
-        if old.len() < pairs.len() * L::HISTORY {
-            return Err(Status::LengthMismatch);
-        }
-    }
-    let affine = fr.l != Mat2::zeros();
-    let split = hist_old.is_some();
+    // The old histories' length is checked in the loop.
+    let flags = (
+        hist_old.is_some(),
+        fr.l != Mat2::zeros(),
+        fr.eval_weight != 0.0,
+    );
     // Elsewhere only one width exists.
     #[cfg(not(target_arch = "x86_64"))]
     let _ = lanes;
-    let mut st = match (split, affine) {
+    let mut st = match lanes {
         // SAFETY: `Four` comes from `Lanes::detect` only, which found AVX.
         #[cfg(target_arch = "x86_64")]
-        _ if lanes == Lanes::Four => unsafe { listed_avx(law, b, fr, io, split, affine)? },
-        (true, true) => pair_loop::<L, true, true, true, false>(law, b, fr, io)?,
-        (true, false) => pair_loop::<L, true, true, false, false>(law, b, fr, io)?,
-        (false, true) => pair_loop::<L, false, true, true, false>(law, b, fr, io)?,
-        (false, false) => pair_loop::<L, false, true, false, false>(law, b, fr, io)?,
+        Lanes::Four => unsafe { listed_avx(law, b, fr, io, flags)? },
+        _ => pair_loop_for!(true, false, flags, (law, b, fr, io))?,
     };
     if stats {
         // Pairs apart hold zeros, which add nothing.
@@ -206,15 +216,9 @@ unsafe fn listed_avx<L: ContactLaw>(
     b: &Bodies,
     fr: &Frame,
     io: PairIo,
-    split: bool,
-    affine: bool,
+    flags: (bool, bool, bool),
 ) -> Result<ForceStats> {
-    match (split, affine) {
-        (true, true) => pair_loop::<L, true, true, true, true>(law, b, fr, io),
-        (true, false) => pair_loop::<L, true, true, false, true>(law, b, fr, io),
-        (false, true) => pair_loop::<L, false, true, true, true>(law, b, fr, io),
-        (false, false) => pair_loop::<L, false, true, false, true>(law, b, fr, io),
-    }
+    pair_loop_for!(true, true, flags, (law, b, fr, io))
 }
 
 /// The arrays of one pair loop.
@@ -235,7 +239,8 @@ struct PairIo<'a, 'b> {
 /// computes the constants and the loop sums the force magnitudes itself.
 /// Without `AFFINE` the cell's velocity gradient is zero and its term of
 /// the relative velocity, `L b`, is left out (it would add zeros). With
-/// `WIDE` (only inside [`listed_avx`]) the roots and normals are taken four
+/// `WEIGHTED` the dashpots see `v + eval_weight v_eval` (the frame's weight
+/// is not 0), otherwise `v`. With `WIDE` (only inside [`listed_avx`]) the roots and normals are taken four
 /// at a time, otherwise [`Lanes::baseline`] at a time.
 ///
 /// Every array is cut to the length the loop indexes and every pair index
@@ -251,6 +256,7 @@ fn pair_loop<
     const SPLIT: bool,
     const SCENE: bool,
     const AFFINE: bool,
+    const WEIGHTED: bool,
     const WIDE: bool,
 >(
     law: &L,
@@ -262,12 +268,12 @@ fn pair_loop<
     let hl = L::HISTORY;
     let n = b.x.len();
     let np = io.pairs.len();
-    let weighted = fr.eval_weight != 0.0;
     if io.shifts.len() < np
         || io.hist.len() < np * hl
         || io.pair_force.len() < np
         || b.v.len() < n
-        || (weighted && b.v_eval.len() < n)
+        || (WEIGHTED && b.v_eval.len() < n)
+        || (SPLIT && io.hist_old.len() < np * hl)
         || b.omega.len() < n
         || b.radius.len() < n
         || b.inv_mass.len() < n
@@ -285,11 +291,14 @@ fn pair_loop<
     );
     // Of length `n` either way (unread unless weighted), so that one test
     // of an index against `n` covers it with the other arrays.
-    let v_eval = if weighted { &b.v_eval[..n] } else { v };
+    let v_eval = if WEIGHTED { &b.v_eval[..n] } else { v };
     let (force, torque) = (&mut io.force[..n], &mut io.torque[..n]);
     let pairs = io.pairs;
     let (shifts, pair_force) = (&io.shifts[..np], &mut io.pair_force[..np]);
-    let (hist, hist_old) = (io.hist, io.hist_old);
+    // Cut to `np` histories, so that one test of a pair index against `np`
+    // covers them with the other pair arrays.
+    let hist = &mut io.hist[..np * hl];
+    let hist_old = if SPLIT { &io.hist_old[..np * hl] } else { &[] };
     let consts = if SCENE { &io.consts[..np] } else { &[] };
     let (h00, h01, h10, h11) = (fr.h[(0, 0)], fr.h[(0, 1)], fr.h[(1, 0)], fr.h[(1, 1)]);
     let (l00, l01, l10, l11) = (fr.l[(0, 0)], fr.l[(0, 1)], fr.l[(1, 0)], fr.l[(1, 1)]);
@@ -406,7 +415,7 @@ fn pair_loop<
                 dvy += l10 * bx + l11 * by;
             }
             let (mut dvex, mut dvey) = (dvx, dvy);
-            if weighted {
+            if WEIGHTED {
                 let (ei, ej) = (v_eval[i], v_eval[j]);
                 dvex += (ej.x - ei.x) * fr.eval_weight;
                 dvey += (ej.y - ei.y) * fr.eval_weight;
