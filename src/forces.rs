@@ -87,6 +87,15 @@ fn below_ratio(delta: Real, rmin: Real, max: Real) -> bool {
     t >= Real::MIN_POSITIVE && delta < t
 }
 
+/// True when every index in `pairs` is below `n`: one pass the compiler
+/// vectorizes (a running maximum), so that the pair loop's accesses need no
+/// bounds checks.
+#[inline(always)]
+fn indices_below(pairs: &[[u32; 2]], n: usize) -> bool {
+    let top = pairs.iter().fold(0u32, |m, p| m.max(p[0]).max(p[1]));
+    pairs.is_empty() || (top as usize) < n
+}
+
 /// Largest history length ([`ContactLaw::HISTORY`]) the force loops
 /// support (checked when a law's loop is compiled).
 pub(crate) const MAX_HISTORY: usize = 4;
@@ -244,7 +253,7 @@ struct PairIo<'a, 'b> {
 /// at a time, otherwise [`Lanes::baseline`] at a time.
 ///
 /// Every array is cut to the length the loop indexes and every pair index
-/// is checked against the body count in pass 1. Each contact updates the
+/// is checked against the body count before the passes. Each contact updates the
 /// force and torque arrays of both disks in place, with no branch: holding
 /// `i`'s sums in registers over a run of pairs sharing `i` needs a test for
 /// the end of the run, which is as unpredictable as the run lengths and
@@ -302,6 +311,9 @@ fn pair_loop<
     let consts = if SCENE { &io.consts[..np] } else { &[] };
     let (h00, h01, h10, h11) = (fr.h[(0, 0)], fr.h[(0, 1)], fr.h[(1, 0)], fr.h[(1, 1)]);
     let (l00, l01, l10, l11) = (fr.l[(0, 0)], fr.l[(0, 1)], fr.l[(1, 0)], fr.l[(1, 1)]);
+    if !indices_below(pairs, n) {
+        return Err(Status::IndexOutOfRange);
+    }
     let mut st = ForceStats::default();
     // Pairs go in chunks through three passes: distances (which pairs
     // touch), the roots and divisions of the touching ones, then their
@@ -324,8 +336,9 @@ fn pair_loop<
         for p in p0..p1 {
             let [i, j] = pairs[p];
             let (i, j) = (i as usize, j as usize);
+            // SAFETY: every index of `pairs` was found below `n` above.
             if i >= n || j >= n {
-                return Err(Status::IndexOutOfRange);
+                unsafe { core::hint::unreachable_unchecked() }
             }
             let ri = radius[i];
             let rj = radius[j];
@@ -380,16 +393,14 @@ fn pair_loop<
             let [bx, by] = b[k];
             let [nx, ny] = nrm[k];
             let d = dist[k];
-            // Checked against the body count in pass 1; tested again here
-            // (predictably) so that the compiler drops the bounds checks of
-            // the accesses below, all to arrays of length `n` or `np`.
-            if p >= np {
-                return Err(Status::IndexOutOfRange);
-            }
             let [i, j] = pairs[p];
             let (i, j) = (i as usize, j as usize);
-            if i >= n || j >= n {
-                return Err(Status::IndexOutOfRange);
+            // SAFETY: pass 1 wrote the first `nc` candidates, each a pair
+            // index of this chunk, below `np`; every index of `pairs` was
+            // found below `n` above. So the accesses below, all to arrays
+            // of length `n` or `np`, need no bounds checks.
+            if p >= np || i >= n || j >= n {
+                unsafe { core::hint::unreachable_unchecked() }
             }
             let (ri, rj) = (radius[i], radius[j]);
             let delta = (ri + rj) - d;
@@ -540,4 +551,60 @@ pub fn wall_forces<L: ContactLaw>(
         st.force_sum += sqrt(c.normal * c.normal + c.tangential * c.tangential);
     }
     Ok(st)
+}
+
+#[cfg(all(test, feature = "alloc"))]
+mod tests {
+    use super::*;
+    use crate::contact::LinearCoulomb;
+    use alloc::vec;
+    use alloc::vec::Vec;
+
+    /// A chain of touching disks along x, `n` of them, listed as the pairs
+    /// `(k, k + 1)`; the index of the last pair's `j` replaced by `last_j`.
+    fn chain_forces(n: usize, last_j: u32) -> Result<ForceStats> {
+        let x: Vec<Vec2> = (0..n).map(|k| Vec2::new(0.9 * k as Real, 0.0)).collect();
+        let v = vec![Vec2::zeros(); n];
+        let (omega, radius, inv_mass) = (vec![0.0; n], vec![0.5; n], vec![1.0; n]);
+        let b = Bodies {
+            x: &x,
+            v: &v,
+            v_eval: &[],
+            omega: &omega,
+            radius: &radius,
+            inv_mass: &inv_mass,
+        };
+        let fr = Frame {
+            h: Mat2::identity() * 1e3,
+            l: Mat2::zeros(),
+            dt: 1e-3,
+            max_overlap_fraction: 0.5,
+            eval_weight: 0.0,
+        };
+        let mut pairs: Vec<[u32; 2]> = (0..n as u32 - 1).map(|k| [k, k + 1]).collect();
+        pairs.last_mut().unwrap()[1] = last_j;
+        let np = pairs.len();
+        let shifts = vec![[0, 0]; np];
+        let (mut hist, mut pf) = (vec![0.0; np], vec![[0.0; 2]; np]);
+        let (mut f, mut t) = (vec![Vec2::zeros(); n], vec![0.0; n]);
+        let law = LinearCoulomb {
+            kn: 1e3,
+            kt: 1e3,
+            mu: 0.5,
+            damping_ratio: 0.0,
+        };
+        pair_forces(
+            &law, &b, &fr, &pairs, &shifts, &mut hist, &mut pf, &mut f, &mut t,
+        )
+    }
+
+    #[test]
+    fn an_index_beyond_the_bodies_is_refused_in_any_chunk() {
+        // Several chunks of pairs; the bad index in the last one.
+        let n = 3 * CHUNK + 5;
+        let good = chain_forces(n, n as u32 - 1).unwrap();
+        assert_eq!(good.contacts, n - 1);
+        assert_eq!(chain_forces(n, n as u32), Err(Status::IndexOutOfRange));
+        assert_eq!(chain_forces(n, u32::MAX), Err(Status::IndexOutOfRange));
+    }
 }
