@@ -268,8 +268,10 @@ impl<'a> Scene<'a> {
             // A still cell about the origin maps every position onto itself
             // (`1 x + 0 y` is `x`), so its map is left out.
             let still = m == Mat2::identity() && origin == Vec2::zeros();
+            // `$keep`, `$keep_w`: the old accelerations are kept (literals,
+            // so that the loops do not test them per particle).
             macro_rules! drift {
-                ($k:ident, $o:expr, $still:expr) => {{
+                ($k:ident, $o:expr, $still:expr, $keep:expr, $keep_w:expr) => {{
                     let o = $o;
                     let a = sf[o] * im[$k];
                     let alpha = st[o] * ii[$k];
@@ -285,10 +287,10 @@ impl<'a> Scene<'a> {
                     let th = sth[o] + wd * dt;
                     dth[$k] = th;
                     dw[$k] = wd;
-                    if keep_acc {
+                    if $keep {
                         acc[$k] = a * dt;
                     }
-                    if keep_acc_w {
+                    if $keep_w {
                         acc_w[$k] = alpha * dt;
                     }
                     df[$k] = Vec2::zeros();
@@ -298,22 +300,31 @@ impl<'a> Scene<'a> {
                     check += x.x + x.y + th;
                 }};
             }
-            match perm {
-                Some(pm) => {
-                    for k in 0..n {
-                        drift!(k, pm[k] as usize, false);
+            macro_rules! drift_all {
+                ($keep:expr, $keep_w:expr) => {
+                    match perm {
+                        Some(pm) => {
+                            for k in 0..n {
+                                drift!(k, pm[k] as usize, false, $keep, $keep_w);
+                            }
+                        }
+                        None if still => {
+                            for k in 0..n {
+                                drift!(k, k, true, $keep, $keep_w);
+                            }
+                        }
+                        None => {
+                            for k in 0..n {
+                                drift!(k, k, false, $keep, $keep_w);
+                            }
+                        }
                     }
-                }
-                None if still => {
-                    for k in 0..n {
-                        drift!(k, k, true);
-                    }
-                }
-                None => {
-                    for k in 0..n {
-                        drift!(k, k, false);
-                    }
-                }
+                };
+            }
+            match (keep_acc, keep_acc_w) {
+                (false, _) => drift_all!(false, false),
+                (true, false) => drift_all!(true, false),
+                (true, true) => drift_all!(true, true),
             }
         }
         if !check.is_finite() {
