@@ -38,6 +38,7 @@
 //! ```text
 //! cargo run --release --example lammps_compare -- [options]
 //!   --sizes 4000,16000,64000   disk counts
+//!   --scenes dense,gas         the scenes to time
 //!   --repeats 3                alternating repeats (medians are reported)
 //!   --particle-steps 3.2e7     particle-steps per timed run (steps = this / n,
 //!                              at least --min-steps)
@@ -138,6 +139,8 @@ struct Opts {
     zeta: Real,
     /// Pairs of interleaved blocks (0: whole runs, repeated).
     interleave: usize,
+    /// The scenes to time.
+    scenes: Vec<Kind>,
 }
 
 /// Prints the options block of this file's doc comment.
@@ -172,6 +175,7 @@ fn opts() -> Opts {
         agreement_max: 100_000,
         zeta: ZETA,
         interleave: 0,
+        scenes: vec![Kind::Dense, Kind::Gas],
     };
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut k = 0;
@@ -211,6 +215,16 @@ fn opts() -> Opts {
             "--agreement-max" => o.agreement_max = val.parse().unwrap(),
             "--zeta" => o.zeta = val.parse().unwrap(),
             "--interleave" => o.interleave = val.parse().unwrap(),
+            "--scenes" => {
+                o.scenes = val
+                    .split(',')
+                    .map(|s| match s.trim() {
+                        "dense" => Kind::Dense,
+                        "gas" => Kind::Gas,
+                        other => panic!("unknown scene {other}"),
+                    })
+                    .collect()
+            }
             _ => panic!("unknown option {key}"),
         }
         k += 2;
@@ -1137,7 +1151,7 @@ fn main() {
     // The states, built once (cached in the work folder).
     let mut cases = Vec::new();
     for &n in &o.sizes {
-        for kind in [Kind::Dense, Kind::Gas] {
+        for &kind in &o.scenes {
             let (state, data, how) = state(kind, n, &o);
             println!("state {} n={n}: {how}", kind.name());
             let sc = state.scene(o.skin, o.zeta);

@@ -24,6 +24,7 @@ mod config;
 mod measure;
 mod moduli;
 mod step;
+mod sweeps;
 
 pub use checkpoint::{checkpoint_checksum, CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
 pub use config::{Capacities, ContactModel, StepParams};

@@ -1,6 +1,7 @@
 //! The transactional step: rebuild test, rebuild, drift, forces, kick,
 //! commit.
 
+use super::sweeps::finite_probe;
 use super::{Dynamic, Scene};
 use crate::cell::BinGrid;
 use crate::contact::{ContactLaw, Elastic};
@@ -266,22 +267,19 @@ impl<'a> Scene<'a> {
             let x_src = &x_src[..n];
             let pre = c_pre * dt;
             // A still cell about the origin maps every position onto itself
-            // (`1 x + 0 y` is `x`), so its map is left out.
+            // (`1 x + 0 y` is `x`), so its map is left out there (in the
+            // two-disk sweep of a step without a rebuild).
             let still = m == Mat2::identity() && origin == Vec2::zeros();
             // `$keep`, `$keep_w`: the old accelerations are kept (literals,
             // so that the loops do not test them per particle).
             macro_rules! drift {
-                ($k:ident, $o:expr, $still:expr, $keep:expr, $keep_w:expr) => {{
+                ($k:ident, $o:expr, $keep:expr, $keep_w:expr) => {{
                     let o = $o;
                     let a = sf[o] * im[$k];
                     let alpha = st[o] * ii[$k];
                     let vd = sv[o] + a * pre;
                     let wd = sw[o] + alpha * pre;
-                    let x = if $still {
-                        x_src[$k] + vd * dt
-                    } else {
-                        origin + m * (x_src[$k] - origin) + vd * dt
-                    };
+                    let x = origin + m * (x_src[$k] - origin) + vd * dt;
                     dx_[$k] = x;
                     dv[$k] = vd;
                     let th = sth[o] + wd * dt;
@@ -297,7 +295,7 @@ impl<'a> Scene<'a> {
                     dt_[$k] = 0.0;
                     // A non-finite `vd` or `wd` makes `x` or `th` non-finite
                     // too (also at dt = 0, where `inf * 0` is NaN).
-                    check += x.x + x.y + th;
+                    check += finite_probe(x.x) + finite_probe(x.y) + finite_probe(th);
                 }};
             }
             macro_rules! drift_all {
@@ -305,26 +303,37 @@ impl<'a> Scene<'a> {
                     match perm {
                         Some(pm) => {
                             for k in 0..n {
-                                drift!(k, pm[k] as usize, false, $keep, $keep_w);
-                            }
-                        }
-                        None if still => {
-                            for k in 0..n {
-                                drift!(k, k, true, $keep, $keep_w);
+                                drift!(k, pm[k] as usize, $keep, $keep_w);
                             }
                         }
                         None => {
                             for k in 0..n {
-                                drift!(k, k, false, $keep, $keep_w);
+                                drift!(k, k, $keep, $keep_w);
                             }
                         }
                     }
                 };
             }
-            match (keep_acc, keep_acc_w) {
-                (false, _) => drift_all!(false, false),
-                (true, false) => drift_all!(true, false),
-                (true, true) => drift_all!(true, true),
+            if perm.is_none() && still {
+                let kept = super::sweeps::Kept {
+                    acc: keep_acc.then_some(acc),
+                    acc_w: keep_acc_w.then_some(acc_w),
+                };
+                check = super::sweeps::still_drift(
+                    src,
+                    dst,
+                    (im, ii),
+                    kept,
+                    (pre, dt),
+                    n,
+                    self.lanes == crate::lanes::Lanes::Four,
+                );
+            } else {
+                match (keep_acc, keep_acc_w) {
+                    (false, _) => drift_all!(false, false),
+                    (true, false) => drift_all!(true, false),
+                    (true, true) => drift_all!(true, true),
+                }
             }
         }
         if !check.is_finite() {
@@ -496,7 +505,7 @@ impl<'a> Scene<'a> {
                         // A non-finite force or torque makes `v` or `w`
                         // non-finite too (`inf * 0` is NaN where the inverse
                         // mass or the step is 0).
-                        check += v.x + v.y + w;
+                        check += finite_probe(v.x) + finite_probe(v.y) + finite_probe(w);
                     }
                 };
             }
@@ -515,7 +524,18 @@ impl<'a> Scene<'a> {
                 (false, true, true) => kick!(false, kick_acc, grav, true),
                 (false, true, false) => kick!(false, kick_acc, grav, false),
                 (false, false, true) => kick!(false, false, false, true),
-                (false, false, false) => kick!(false, false, false, false),
+                (false, false, false) => {
+                    let b = super::sweeps::plain_kick(
+                        df,
+                        dtq,
+                        dv,
+                        dw,
+                        (ims, iis),
+                        c_new_dt,
+                        self.lanes == crate::lanes::Lanes::Four,
+                    );
+                    (v_max, a_max, check) = (b.v2_max, b.a2_max, b.probe);
+                }
             }
             unbalanced = if stats {
                 crate::geom::sum_of_roots(mag2)

@@ -1,0 +1,373 @@
+//! The per-disk loops of most steps, two disks at a time: the drift in a
+//! still cell without a rebuild, and the kick without damping, gravity, old
+//! accelerations or statistics. The compiler then packs the two disks'
+//! operations into one vector operation (compiled for AVX where
+//! [`crate::lanes::Lanes::detect`] found it); every lane is the same IEEE
+//! operation as the one-disk loop's, so the results are the same bits. The
+//! bodies are macros, not closures: a closure would not be compiled for
+//! AVX.
+
+use super::Dynamic;
+use crate::geom::{Real, Vec2};
+
+/// What a kick returns: the largest `|v|^2` and `|f / m|^2` over the disks
+/// (NaNs skipped), and a probe that is 0 when every new velocity and spin
+/// is finite and NaN otherwise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct KickBounds {
+    pub v2_max: Real,
+    pub a2_max: Real,
+    pub probe: Real,
+}
+
+/// `x - x`: 0 for a finite `x`, NaN for an infinite or NaN one. Summed over
+/// values it stays exactly 0 in any order unless one is not finite.
+#[inline(always)]
+#[allow(clippy::eq_op)]
+pub(crate) fn finite_probe(x: Real) -> Real {
+    x - x
+}
+
+/// The plain kick of disks `0..v.len()`: `v += f (c im)`, `w += t (c ii)`.
+/// Every slice is at least as long as `v`.
+pub(crate) fn plain_kick(
+    f: &[Vec2],
+    t: &[Real],
+    v: &mut [Vec2],
+    w: &mut [Real],
+    (im, ii): (&[Real], &[Real]),
+    c: Real,
+    wide: bool,
+) -> KickBounds {
+    #[cfg(target_arch = "x86_64")]
+    if wide {
+        // SAFETY: `wide` is set only where `Lanes::detect` found AVX.
+        return unsafe { plain_kick_avx(f, t, v, w, (im, ii), c) };
+    }
+    let _ = wide;
+    plain_kick_body(f, t, v, w, (im, ii), c)
+}
+
+/// [`plain_kick`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn plain_kick_avx(
+    f: &[Vec2],
+    t: &[Real],
+    v: &mut [Vec2],
+    w: &mut [Real],
+    m: (&[Real], &[Real]),
+    c: Real,
+) -> KickBounds {
+    plain_kick_body(f, t, v, w, m, c)
+}
+
+#[inline(always)]
+fn plain_kick_body(
+    f: &[Vec2],
+    t: &[Real],
+    v: &mut [Vec2],
+    w: &mut [Real],
+    (im, ii): (&[Real], &[Real]),
+    c: Real,
+) -> KickBounds {
+    let n = v.len();
+    let (f, t, w, im, ii) = (&f[..n], &t[..n], &mut w[..n], &im[..n], &ii[..n]);
+    // One accumulator per lane; the maxima and the probe do not depend on
+    // the order they are taken in.
+    let mut v2m = [0.0; 2];
+    let mut a2m = [0.0; 2];
+    let mut probe = [0.0; 2];
+    macro_rules! one {
+        ($k:expr, $l:expr) => {{
+            let (k, l) = ($k, $l);
+            let (imk, iik) = (im[k], ii[k]);
+            let fk = f[k];
+            let vk = v[k] + fk * (c * imk);
+            let wk = w[k] + t[k] * (c * iik);
+            v[k] = vk;
+            w[k] = wk;
+            let v2 = vk.x * vk.x + vk.y * vk.y;
+            let a2 = (fk.x * fk.x + fk.y * fk.y) * imk * imk;
+            // Selects: a NaN never wins (and fails the probe).
+            v2m[l] = if v2 > v2m[l] { v2 } else { v2m[l] };
+            a2m[l] = if a2 > a2m[l] { a2 } else { a2m[l] };
+            probe[l] += finite_probe(vk.x) + finite_probe(vk.y) + finite_probe(wk);
+        }};
+    }
+    let mut k = 0;
+    while k + 1 < n {
+        one!(k, 0);
+        one!(k + 1, 1);
+        k += 2;
+    }
+    if k < n {
+        one!(k, 0);
+    }
+    let top = |m: [Real; 2]| if m[1] > m[0] { m[1] } else { m[0] };
+    KickBounds {
+        v2_max: top(v2m),
+        a2_max: top(a2m),
+        probe: probe[0] + probe[1],
+    }
+}
+
+/// The old accelerations a drift keeps for later in the step: translational
+/// (`acc`, times dt) and angular (`acc_w`), each only when `Some`.
+pub(crate) struct Kept<'a> {
+    pub acc: Option<&'a mut [Vec2]>,
+    pub acc_w: Option<&'a mut [Real]>,
+}
+
+/// The drift of disks `0..n` in a still cell (the identity map about the
+/// origin) without a rebuild: `a = f im`, `vd = v + a pre`, `x += vd dt`,
+/// likewise for the spins and angles; forces and torques of `dst` zeroed;
+/// the old accelerations kept where asked. Returns the finiteness probe of
+/// the new positions and angles (see [`KickBounds::probe`]).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn still_drift(
+    src: &Dynamic,
+    dst: &mut Dynamic,
+    (im, ii): (&[Real], &[Real]),
+    kept: Kept,
+    (pre, dt): (Real, Real),
+    n: usize,
+    wide: bool,
+) -> Real {
+    #[cfg(target_arch = "x86_64")]
+    if wide {
+        // SAFETY: `wide` is set only where `Lanes::detect` found AVX.
+        return unsafe { still_drift_avx(src, dst, (im, ii), kept, (pre, dt), n) };
+    }
+    let _ = wide;
+    still_drift_kept(src, dst, (im, ii), kept, (pre, dt), n)
+}
+
+/// [`still_drift`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn still_drift_avx(
+    src: &Dynamic,
+    dst: &mut Dynamic,
+    m: (&[Real], &[Real]),
+    kept: Kept,
+    step: (Real, Real),
+    n: usize,
+) -> Real {
+    still_drift_kept(src, dst, m, kept, step, n)
+}
+
+/// One loop for each set of kept accelerations.
+#[inline(always)]
+fn still_drift_kept(
+    src: &Dynamic,
+    dst: &mut Dynamic,
+    m: (&[Real], &[Real]),
+    kept: Kept,
+    step: (Real, Real),
+    n: usize,
+) -> Real {
+    match (kept.acc, kept.acc_w) {
+        (Some(a), Some(aw)) => still_drift_body::<true, true>(src, dst, m, (a, aw), step, n),
+        (Some(a), None) => still_drift_body::<true, false>(src, dst, m, (a, &mut []), step, n),
+        _ => still_drift_body::<false, false>(src, dst, m, (&mut [], &mut []), step, n),
+    }
+}
+
+#[inline(always)]
+fn still_drift_body<const KEEP: bool, const KEEP_W: bool>(
+    src: &Dynamic,
+    dst: &mut Dynamic,
+    (im, ii): (&[Real], &[Real]),
+    (acc, acc_w): (&mut [Vec2], &mut [Real]),
+    (pre, dt): (Real, Real),
+    n: usize,
+) -> Real {
+    let (sx, sv, sth, sw, sf, st) = (
+        &src.x[..n],
+        &src.v[..n],
+        &src.theta[..n],
+        &src.omega[..n],
+        &src.f[..n],
+        &src.torque[..n],
+    );
+    let (dx, dv, dth, dw, df, dtq) = (
+        &mut dst.x[..n],
+        &mut dst.v[..n],
+        &mut dst.theta[..n],
+        &mut dst.omega[..n],
+        &mut dst.f[..n],
+        &mut dst.torque[..n],
+    );
+    let (im, ii) = (&im[..n], &ii[..n]);
+    let acc = if KEEP { &mut acc[..n] } else { acc };
+    let acc_w = if KEEP_W { &mut acc_w[..n] } else { acc_w };
+    let mut probe = [0.0; 2];
+    macro_rules! one {
+        ($k:expr, $l:expr) => {{
+            let (k, l) = ($k, $l);
+            let a = sf[k] * im[k];
+            let alpha = st[k] * ii[k];
+            let vd = sv[k] + a * pre;
+            let wd = sw[k] + alpha * pre;
+            let x = sx[k] + vd * dt;
+            dx[k] = x;
+            dv[k] = vd;
+            let th = sth[k] + wd * dt;
+            dth[k] = th;
+            dw[k] = wd;
+            if KEEP {
+                acc[k] = a * dt;
+            }
+            if KEEP_W {
+                acc_w[k] = alpha * dt;
+            }
+            df[k] = Vec2::zeros();
+            dtq[k] = 0.0;
+            probe[l] += finite_probe(x.x) + finite_probe(x.y) + finite_probe(th);
+        }};
+    }
+    let mut k = 0;
+    while k + 1 < n {
+        one!(k, 0);
+        one!(k + 1, 1);
+        k += 2;
+    }
+    if k < n {
+        one!(k, 0);
+    }
+    probe[0] + probe[1]
+}
+
+#[cfg(all(test, feature = "alloc"))]
+mod tests {
+    use super::*;
+    use crate::lanes::Lanes;
+    use alloc::vec::Vec;
+
+    /// Deterministic values in [-1, 1).
+    fn values(n: usize, seed: u64) -> Vec<Real> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (s >> 11) as Real / (1u64 << 52) as Real - 1.0
+            })
+            .collect()
+    }
+
+    fn vecs(n: usize, seed: u64) -> Vec<Vec2> {
+        let v = values(2 * n, seed);
+        (0..n).map(|k| Vec2::new(v[2 * k], v[2 * k + 1])).collect()
+    }
+
+    fn widths() -> Vec<bool> {
+        let mut w = alloc::vec![false];
+        if Lanes::detect() == Lanes::Four {
+            w.push(true);
+        }
+        w
+    }
+
+    #[test]
+    fn the_kick_gives_the_one_disk_loop_bits() {
+        for n in [0, 1, 2, 7, 64] {
+            let (f, t) = (vecs(n, 1), values(n, 2));
+            let im: Vec<Real> = values(n, 3).iter().map(|x| 1.5 + x).collect();
+            let ii: Vec<Real> = values(n, 4).iter().map(|x| 2.5 + x).collect();
+            let c = 0.37;
+            // The reference: one disk at a time, maxima as selects.
+            let (mut v0, mut w0) = (vecs(n, 5), values(n, 6));
+            let (mut v2m, mut a2m) = (0.0, 0.0);
+            for k in 0..n {
+                v0[k] += f[k] * (c * im[k]);
+                w0[k] += t[k] * (c * ii[k]);
+                let v2 = v0[k].x * v0[k].x + v0[k].y * v0[k].y;
+                let a2 = (f[k].x * f[k].x + f[k].y * f[k].y) * im[k] * im[k];
+                v2m = if v2 > v2m { v2 } else { v2m };
+                a2m = if a2 > a2m { a2 } else { a2m };
+            }
+            for wide in widths() {
+                let (mut v, mut w) = (vecs(n, 5), values(n, 6));
+                let b = plain_kick(&f, &t, &mut v, &mut w, (&im, &ii), c, wide);
+                assert_eq!(v, v0, "n {n} wide {wide}");
+                assert_eq!(w, w0);
+                assert_eq!((b.v2_max, b.a2_max, b.probe), (v2m, a2m, 0.0));
+            }
+        }
+    }
+
+    #[test]
+    fn a_non_finite_force_fails_the_kick_probe_at_any_disk() {
+        let n = 9;
+        let (t, im, ii) = (values(n, 2), [1.0; 9], [2.0; 9]);
+        for bad in 0..n {
+            for x in [Real::INFINITY, Real::NAN] {
+                let mut f = vecs(n, 1);
+                f[bad].y = x;
+                for wide in widths() {
+                    let (mut v, mut w) = (vecs(n, 5), values(n, 6));
+                    let b = plain_kick(&f, &t, &mut v, &mut w, (&im, &ii), 0.5, wide);
+                    assert!(b.probe.is_nan(), "disk {bad}, {x}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_still_drift_gives_the_one_disk_loop_bits() {
+        let n = 11;
+        let (pre, dt) = (0.5 * 0.01, 0.01);
+        let im: Vec<Real> = values(n, 3).iter().map(|x| 1.5 + x).collect();
+        let ii: Vec<Real> = values(n, 4).iter().map(|x| 2.5 + x).collect();
+        let (mut x, mut v, mut f) = (vecs(n, 7), vecs(n, 8), vecs(n, 9));
+        let (mut th, mut w, mut t) = (values(n, 10), values(n, 11), values(n, 12));
+        let src = Dynamic {
+            x: &mut x,
+            v: &mut v,
+            theta: &mut th,
+            omega: &mut w,
+            f: &mut f,
+            torque: &mut t,
+        };
+        // The reference.
+        let mut want_x = Vec::new();
+        let mut want_th = Vec::new();
+        let mut want_acc = Vec::new();
+        for k in 0..n {
+            let a = src.f[k] * im[k];
+            let alpha = src.torque[k] * ii[k];
+            let vd = src.v[k] + a * pre;
+            let wd = src.omega[k] + alpha * pre;
+            want_x.push(src.x[k] + vd * dt);
+            want_th.push(src.theta[k] + wd * dt);
+            want_acc.push(a * dt);
+        }
+        for wide in widths() {
+            let (mut x1, mut v1, mut f1) = (vecs(n, 0), vecs(n, 0), vecs(n, 1));
+            let (mut th1, mut w1, mut t1) = (values(n, 0), values(n, 0), values(n, 1));
+            let mut dst = Dynamic {
+                x: &mut x1,
+                v: &mut v1,
+                theta: &mut th1,
+                omega: &mut w1,
+                f: &mut f1,
+                torque: &mut t1,
+            };
+            let mut acc = vecs(n, 0);
+            let kept = Kept {
+                acc: Some(&mut acc),
+                acc_w: None,
+            };
+            let probe = still_drift(&src, &mut dst, (&im, &ii), kept, (pre, dt), n, wide);
+            assert_eq!(probe, 0.0);
+            assert_eq!(dst.x, &want_x[..]);
+            assert_eq!(dst.theta, &want_th[..]);
+            assert_eq!(acc, want_acc);
+            assert!(dst.f.iter().all(|f| *f == Vec2::zeros()));
+            assert!(dst.torque.iter().all(|t| *t == 0.0));
+        }
+    }
+}
