@@ -38,7 +38,9 @@
 //! ```text
 //! cargo run --release --example lammps_compare -- [options]
 //!   --sizes 4000,16000,64000   disk counts
-//!   --scenes dense,gas         the scenes to time
+//!   --scenes dense,gas         the scenes to time: dense, gas, dilute
+//!                              (the gas after 30 000 driven steps, built
+//!                              once by dem2d and cached)
 //!   --repeats 3                alternating repeats (medians are reported)
 //!   --particle-steps 3.2e7     particle-steps per timed run (steps = this / n,
 //!                              at least --min-steps)
@@ -221,6 +223,7 @@ fn opts() -> Opts {
                     .map(|s| match s.trim() {
                         "dense" => Kind::Dense,
                         "gas" => Kind::Gas,
+                        "dilute" => Kind::Dilute,
                         other => panic!("unknown scene {other}"),
                     })
                     .collect()
@@ -489,13 +492,24 @@ fn rescale(sc: &mut Scene, t: Real) {
 enum Kind {
     Dense,
     Gas,
+    /// The gas after [`DILUTE_STEPS`] steps driven at its temperature, in
+    /// which its compressed start has dissolved (0.2-0.4 contacts per disk
+    /// instead of about 1.5).
+    Dilute,
 }
+
+/// Steps of the driven gas (the comparison's damped law, rescaled every
+/// [`RESCALE_EVERY`] steps to its first temperature) that make the dilute
+/// state: the compressed start dissolves after about 10 000 of them at
+/// 4 000 disks.
+const DILUTE_STEPS: usize = 30_000;
 
 impl Kind {
     fn name(self) -> &'static str {
         match self {
             Kind::Dense => "dense",
             Kind::Gas => "gas",
+            Kind::Dilute => "dilute",
         }
     }
 }
@@ -545,7 +559,7 @@ fn state(kind: Kind, n: usize, o: &Opts) -> (State, PathBuf, String) {
     let (base, _, how) = built(kind, m, &o.work);
     let t = Instant::now();
     let mut s = base.tiled(k);
-    if kind == Kind::Gas {
+    if kind != Kind::Dense {
         // Copies of the gas would move in step: fresh velocities instead.
         s.redraw_velocities(GAS_SEED);
     }
@@ -559,7 +573,7 @@ fn state(kind: Kind, n: usize, o: &Opts) -> (State, PathBuf, String) {
     );
     let how = format!(
         "{k} x {k} tiles of the {m}-disk state ({how}){}",
-        if kind == Kind::Gas {
+        if kind != Kind::Dense {
             ", fresh velocities"
         } else {
             ""
@@ -577,11 +591,23 @@ fn built(kind: Kind, n: usize, work: &Path) -> (State, PathBuf, String) {
         }
     }
     let t = Instant::now();
-    let sc = match kind {
-        Kind::Dense => common::dense(n, true),
-        Kind::Gas => common::gas(n, true),
+    let s = match kind {
+        Kind::Dense => State::of(&common::dense(n, true)),
+        Kind::Gas => State::of(&common::gas(n, true)),
+        Kind::Dilute => {
+            let mut sc = State::of(&common::gas(n, true)).scene(0.1, ZETA);
+            let (dt, t0) = (sc.default_time_step(), temperature(&sc));
+            for _ in 0..DILUTE_STEPS / RESCALE_EVERY as usize {
+                sc.run(dt, RESCALE_EVERY as usize).unwrap();
+                rescale(&mut sc, t0);
+            }
+            eprintln!(
+                "dilute n={n}: {} contacts per disk after {DILUTE_STEPS} steps",
+                sc.last_stats().contacts as f64 / n as f64
+            );
+            State::of(&sc)
+        }
     };
-    let s = State::of(&sc);
     s.write_data(&path);
     let secs = t.elapsed().as_secs_f64();
     eprintln!("built {} n={n} in {secs:.1} s", kind.name());
@@ -1156,7 +1182,7 @@ fn main() {
             println!("state {} n={n}: {how}", kind.name());
             let sc = state.scene(o.skin, o.zeta);
             let dt = sc.default_time_step();
-            let t_gas = (kind == Kind::Gas).then(|| temperature(&sc));
+            let t_gas = (kind != Kind::Dense).then(|| temperature(&sc));
             let steps = ((o.particle_steps / n as f64).round() as u64).max(o.min_steps);
             cases.push(Case {
                 kind,

@@ -48,7 +48,36 @@ pub(crate) fn plain_kick(
     plain_kick_body(f, t, v, w, (im, ii), c)
 }
 
-/// [`plain_kick`] compiled for AVX.
+/// `[a0, a0, a1, a1]` of `[a0, a1]`: one value per disk spread over its
+/// two vector components.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+fn spread(a: core::arch::x86_64::__m128d) -> core::arch::x86_64::__m256d {
+    use core::arch::x86_64::{_mm256_set_m128d, _mm_unpackhi_pd, _mm_unpacklo_pd};
+    _mm256_set_m128d(_mm_unpackhi_pd(a, a), _mm_unpacklo_pd(a, a))
+}
+
+/// Two sets of kick bounds as one (maxima as selects, probes summed).
+fn merge(a: KickBounds, b: KickBounds) -> KickBounds {
+    KickBounds {
+        v2_max: if b.v2_max > a.v2_max {
+            b.v2_max
+        } else {
+            a.v2_max
+        },
+        a2_max: if b.a2_max > a.a2_max {
+            b.a2_max
+        } else {
+            a.a2_max
+        },
+        probe: a.probe + b.probe,
+    }
+}
+
+/// [`plain_kick`] with AVX: two disks per 256-bit operation (a disk's
+/// velocity is two neighbouring reals), the spins two per 128-bit one;
+/// the operations of [`plain_kick_body`] lane by lane.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 unsafe fn plain_kick_avx(
@@ -56,10 +85,75 @@ unsafe fn plain_kick_avx(
     t: &[Real],
     v: &mut [Vec2],
     w: &mut [Real],
-    m: (&[Real], &[Real]),
+    (im, ii): (&[Real], &[Real]),
     c: Real,
 ) -> KickBounds {
-    plain_kick_body(f, t, v, w, m, c)
+    use core::arch::x86_64::*;
+    let n = v.len();
+    let (f, t, w, im, ii) = (&f[..n], &t[..n], &mut w[..n], &im[..n], &ii[..n]);
+    let even = n & !1;
+    let (mut v2m, mut a2m) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+    let (mut pv, mut pw) = (_mm256_setzero_pd(), _mm_setzero_pd());
+    let cv = _mm_set1_pd(c);
+    let mut k = 0;
+    while k < even {
+        // SAFETY: `k + 1 < n` and every slice has `n` entries (a `Vec2` is
+        // two reals); AVX is enabled for this function.
+        unsafe {
+            let fp = f.as_ptr().add(k) as *const Real;
+            let vp = v.as_mut_ptr().add(k) as *mut Real;
+            let fv = _mm256_loadu_pd(fp);
+            let imv = _mm_loadu_pd(im.as_ptr().add(k));
+            let vn = _mm256_add_pd(
+                _mm256_loadu_pd(vp),
+                _mm256_mul_pd(fv, spread(_mm_mul_pd(cv, imv))),
+            );
+            _mm256_storeu_pd(vp, vn);
+            let wp = w.as_mut_ptr().add(k);
+            let tc = _mm_mul_pd(
+                _mm_loadu_pd(t.as_ptr().add(k)),
+                _mm_mul_pd(cv, _mm_loadu_pd(ii.as_ptr().add(k))),
+            );
+            let wn = _mm_add_pd(_mm_loadu_pd(wp), tc);
+            _mm_storeu_pd(wp, wn);
+            // [|v0|^2 |v0|^2 |v1|^2 |v1|^2], each x^2 + y^2.
+            let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
+            let im2 = spread(imv);
+            let f2 = _mm256_hadd_pd(_mm256_mul_pd(fv, fv), _mm256_mul_pd(fv, fv));
+            let a2 = _mm256_mul_pd(_mm256_mul_pd(f2, im2), im2);
+            // `max(x, m)` is `x > m ? x : m`, the scalar select.
+            v2m = _mm256_max_pd(v2, v2m);
+            a2m = _mm256_max_pd(a2, a2m);
+            pv = _mm256_add_pd(pv, _mm256_sub_pd(vn, vn));
+            pw = _mm_add_pd(pw, _mm_sub_pd(wn, wn));
+        }
+        k += 2;
+    }
+    let mut lanes = [[0.0; 4]; 3];
+    // SAFETY: stores to local arrays of four reals.
+    unsafe {
+        _mm256_storeu_pd(lanes[0].as_mut_ptr(), v2m);
+        _mm256_storeu_pd(lanes[1].as_mut_ptr(), a2m);
+        _mm256_storeu_pd(
+            lanes[2].as_mut_ptr(),
+            _mm256_add_pd(pv, _mm256_set_m128d(_mm_setzero_pd(), pw)),
+        );
+    }
+    let top = |m: [Real; 4]| m.iter().fold(0.0, |a, &b| if b > a { b } else { a });
+    let head = KickBounds {
+        v2_max: top(lanes[0]),
+        a2_max: top(lanes[1]),
+        probe: lanes[2].iter().sum(),
+    };
+    let tail = plain_kick_body(
+        &f[even..],
+        &t[even..],
+        &mut v[even..],
+        &mut w[even..],
+        (&im[even..], &ii[even..]),
+        c,
+    );
+    merge(head, tail)
 }
 
 #[inline(always)]
@@ -143,7 +237,9 @@ pub(crate) fn still_drift(
     still_drift_kept(src, dst, (im, ii), kept, (pre, dt), n)
 }
 
-/// [`still_drift`] compiled for AVX.
+/// [`still_drift`] with AVX: two disks per 256-bit operation, their
+/// angles and spins two per 128-bit one; the operations of
+/// [`still_drift_body`] lane by lane.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 unsafe fn still_drift_avx(
@@ -154,7 +250,118 @@ unsafe fn still_drift_avx(
     step: (Real, Real),
     n: usize,
 ) -> Real {
-    still_drift_kept(src, dst, m, kept, step, n)
+    // SAFETY: AVX is enabled here, as in the caller.
+    unsafe {
+        match (kept.acc, kept.acc_w) {
+            (Some(a), Some(aw)) => still_drift_four::<true, true>(src, dst, m, (a, aw), step, n),
+            (Some(a), None) => still_drift_four::<true, false>(src, dst, m, (a, &mut []), step, n),
+            _ => still_drift_four::<false, false>(src, dst, m, (&mut [], &mut []), step, n),
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn still_drift_four<const KEEP: bool, const KEEP_W: bool>(
+    src: &Dynamic,
+    dst: &mut Dynamic,
+    (im, ii): (&[Real], &[Real]),
+    (acc, acc_w): (&mut [Vec2], &mut [Real]),
+    (pre, dt): (Real, Real),
+    n: usize,
+) -> Real {
+    use core::arch::x86_64::*;
+    let (sx, sv, sth, sw, sf, st) = (
+        &src.x[..n],
+        &src.v[..n],
+        &src.theta[..n],
+        &src.omega[..n],
+        &src.f[..n],
+        &src.torque[..n],
+    );
+    let (dx, dv, dth, dw, df, dtq) = (
+        &mut dst.x[..n],
+        &mut dst.v[..n],
+        &mut dst.theta[..n],
+        &mut dst.omega[..n],
+        &mut dst.f[..n],
+        &mut dst.torque[..n],
+    );
+    let (im, ii) = (&im[..n], &ii[..n]);
+    let acc = if KEEP { &mut acc[..n] } else { acc };
+    let acc_w = if KEEP_W { &mut acc_w[..n] } else { acc_w };
+    let even = n & !1;
+    let (pre2, dt2) = (_mm_set1_pd(pre), _mm_set1_pd(dt));
+    let (pre4, dt4) = (_mm256_set1_pd(pre), _mm256_set1_pd(dt));
+    let (mut px, mut pt) = (_mm256_setzero_pd(), _mm_setzero_pd());
+    let mut k = 0;
+    while k < even {
+        // SAFETY: `k + 1 < n`, every slice used has `n` entries (a `Vec2`
+        // is two reals; `acc` and `acc_w` where kept); AVX is enabled.
+        unsafe {
+            let v2 = |s: &[Vec2]| s.as_ptr().add(k) as *const Real;
+            let v2m = |s: &mut [Vec2]| s.as_mut_ptr().add(k) as *mut Real;
+            let a = _mm256_mul_pd(
+                _mm256_loadu_pd(v2(sf)),
+                spread(_mm_loadu_pd(im.as_ptr().add(k))),
+            );
+            let vd = _mm256_add_pd(_mm256_loadu_pd(v2(sv)), _mm256_mul_pd(a, pre4));
+            let x = _mm256_add_pd(_mm256_loadu_pd(v2(sx)), _mm256_mul_pd(vd, dt4));
+            _mm256_storeu_pd(v2m(dx), x);
+            _mm256_storeu_pd(v2m(dv), vd);
+            let alpha = _mm_mul_pd(
+                _mm_loadu_pd(st.as_ptr().add(k)),
+                _mm_loadu_pd(ii.as_ptr().add(k)),
+            );
+            let wd = _mm_add_pd(_mm_loadu_pd(sw.as_ptr().add(k)), _mm_mul_pd(alpha, pre2));
+            let th = _mm_add_pd(_mm_loadu_pd(sth.as_ptr().add(k)), _mm_mul_pd(wd, dt2));
+            _mm_storeu_pd(dth.as_mut_ptr().add(k), th);
+            _mm_storeu_pd(dw.as_mut_ptr().add(k), wd);
+            if KEEP {
+                _mm256_storeu_pd(v2m(acc), _mm256_mul_pd(a, dt4));
+            }
+            if KEEP_W {
+                _mm_storeu_pd(acc_w.as_mut_ptr().add(k), _mm_mul_pd(alpha, dt2));
+            }
+            _mm256_storeu_pd(v2m(df), _mm256_setzero_pd());
+            _mm_storeu_pd(dtq.as_mut_ptr().add(k), _mm_setzero_pd());
+            px = _mm256_add_pd(px, _mm256_sub_pd(x, x));
+            pt = _mm_add_pd(pt, _mm_sub_pd(th, th));
+        }
+        k += 2;
+    }
+    let mut lanes = [0.0; 4];
+    // SAFETY: a store to a local array of four reals.
+    unsafe {
+        _mm256_storeu_pd(
+            lanes.as_mut_ptr(),
+            _mm256_add_pd(px, _mm256_set_m128d(_mm_setzero_pd(), pt)),
+        )
+    };
+    let mut probe: Real = lanes.iter().sum();
+    // The last disk of an odd count, as the one-disk loop takes it.
+    for k in even..n {
+        let a = sf[k] * im[k];
+        let alpha = st[k] * ii[k];
+        let vd = sv[k] + a * pre;
+        let wd = sw[k] + alpha * pre;
+        let x = sx[k] + vd * dt;
+        dx[k] = x;
+        dv[k] = vd;
+        let th = sth[k] + wd * dt;
+        dth[k] = th;
+        dw[k] = wd;
+        if KEEP {
+            acc[k] = a * dt;
+        }
+        if KEEP_W {
+            acc_w[k] = alpha * dt;
+        }
+        df[k] = Vec2::zeros();
+        dtq[k] = 0.0;
+        probe += finite_probe(x.x) + finite_probe(x.y) + finite_probe(th);
+    }
+    probe
 }
 
 /// One loop for each set of kept accelerations.
@@ -336,6 +543,8 @@ mod tests {
         let mut want_x = Vec::new();
         let mut want_th = Vec::new();
         let mut want_acc = Vec::new();
+        let mut want_acc_w = Vec::new();
+        let (mut want_v, mut want_w) = (Vec::new(), Vec::new());
         for k in 0..n {
             let a = src.f[k] * im[k];
             let alpha = src.torque[k] * ii[k];
@@ -344,8 +553,11 @@ mod tests {
             want_x.push(src.x[k] + vd * dt);
             want_th.push(src.theta[k] + wd * dt);
             want_acc.push(a * dt);
+            want_acc_w.push(alpha * dt);
+            want_v.push(vd);
+            want_w.push(wd);
         }
-        for wide in widths() {
+        for (wide, keep) in widths().into_iter().flat_map(|w| [(w, 0), (w, 1), (w, 2)]) {
             let (mut x1, mut v1, mut f1) = (vecs(n, 0), vecs(n, 0), vecs(n, 1));
             let (mut th1, mut w1, mut t1) = (values(n, 0), values(n, 0), values(n, 1));
             let mut dst = Dynamic {
@@ -356,16 +568,23 @@ mod tests {
                 f: &mut f1,
                 torque: &mut t1,
             };
-            let mut acc = vecs(n, 0);
+            let (mut acc, mut acc_w) = (vecs(n, 0), values(n, 0));
             let kept = Kept {
-                acc: Some(&mut acc),
-                acc_w: None,
+                acc: (keep > 0).then_some(&mut acc[..]),
+                acc_w: (keep > 1).then_some(&mut acc_w[..]),
             };
             let probe = still_drift(&src, &mut dst, (&im, &ii), kept, (pre, dt), n, wide);
             assert_eq!(probe, 0.0);
-            assert_eq!(dst.x, &want_x[..]);
+            assert_eq!(dst.x, &want_x[..], "wide {wide} keep {keep}");
             assert_eq!(dst.theta, &want_th[..]);
-            assert_eq!(acc, want_acc);
+            assert_eq!(dst.v, &want_v[..]);
+            assert_eq!(dst.omega, &want_w[..]);
+            if keep > 0 {
+                assert_eq!(acc, want_acc);
+            }
+            if keep > 1 {
+                assert_eq!(acc_w, want_acc_w);
+            }
             assert!(dst.f.iter().all(|f| *f == Vec2::zeros()));
             assert!(dst.torque.iter().all(|t| *t == 0.0));
         }
