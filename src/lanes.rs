@@ -13,7 +13,8 @@
 
 use crate::geom::Real;
 
-/// How many roots and quotients the geometry pass takes at once.
+/// How many roots and quotients the pair loop takes at once (and, at
+/// [`Lanes::Four`], whether the step's per-disk sweeps use AVX).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Lanes {
     /// One at a time (targets other than x86-64).

@@ -408,7 +408,8 @@ impl<'a> Scene<'a> {
     }
 
     /// How many roots and normals the pair loop takes at once: the widest
-    /// the processor has, found when the scene was made.
+    /// the processor has, found when the scene was made. With
+    /// [`Lanes::Four`] (AVX) the per-disk sweeps of the step use AVX too.
     pub fn lanes(&self) -> Lanes {
         self.lanes
     }
