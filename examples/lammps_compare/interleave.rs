@@ -135,18 +135,7 @@ pub fn run(cases: &[Case], o: &Opts, out: &Path, blocks: &Path) {
         let b = (c.steps.div_ceil(RESCALE_EVERY) * RESCALE_EVERY).max(RESCALE_EVERY);
         let work = c.n as f64 * b as f64;
         for &style in &o.styles {
-            let spec = Lmp {
-                data: &c.data,
-                style,
-                zeta: o.zeta,
-                density: c.state.density,
-                dt: c.dt,
-                skin: o.lammps_skin,
-                rescale: c.t_gas,
-                every_step: None,
-                dump: None,
-                steps: b,
-            };
+            let spec = Lmp::timed(c, style, o, b);
             let stem = o.work.join(format!(
                 "interleave_{}_{}_{}",
                 c.kind.name(),

@@ -682,7 +682,24 @@ struct Lmp<'a> {
     steps: u64,
 }
 
-impl Lmp<'_> {
+impl<'a> Lmp<'a> {
+    /// The timed run of `steps` steps of case `c` with `style`, as the
+    /// options set it (no per-step output, no dump).
+    fn timed(c: &'a Case, style: Style, o: &Opts, steps: u64) -> Lmp<'a> {
+        Lmp {
+            data: &c.data,
+            style,
+            zeta: o.zeta,
+            density: c.state.density,
+            dt: c.dt,
+            skin: o.lammps_skin,
+            rescale: c.t_gas,
+            every_step: None,
+            dump: None,
+            steps,
+        }
+    }
+
     /// The input file: [`Lmp::setup`] and a run of `steps` steps.
     fn script(&self) -> String {
         let mut s = self.setup();
@@ -1288,18 +1305,7 @@ fn main() {
             )
             .unwrap();
             for (si, &style) in o.styles.iter().enumerate() {
-                let run = Lmp {
-                    data: &c.data,
-                    style,
-                    zeta: o.zeta,
-                    density: c.state.density,
-                    dt: c.dt,
-                    skin: o.lammps_skin,
-                    rescale: c.t_gas,
-                    every_step: None,
-                    dump: None,
-                    steps: c.steps,
-                };
+                let run = Lmp::timed(c, style, &o, c.steps);
                 let stem = o.work.join(format!(
                     "{}_{}_{}",
                     c.kind.name(),

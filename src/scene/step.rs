@@ -244,23 +244,6 @@ impl<'a> Scene<'a> {
         {
             let src: &Dynamic = &s.cur;
             let dst: &mut Dynamic = &mut s.nxt;
-            // Every array cut to `n`: the compiler then drops the bounds
-            // checks of the loop without a rebuild (source index `k`).
-            let (sv, sth, sw, sf, st) = (
-                &src.v[..n],
-                &src.theta[..n],
-                &src.omega[..n],
-                &src.f[..n],
-                &src.torque[..n],
-            );
-            let (dx_, dv, dth, dw, df, dt_) = (
-                &mut dst.x[..n],
-                &mut dst.v[..n],
-                &mut dst.theta[..n],
-                &mut dst.omega[..n],
-                &mut dst.f[..n],
-                &mut dst.torque[..n],
-            );
             let (im, ii) = (&stat.inv_mass[..n], &stat.inv_inertia[..n]);
             let acc = &mut s.scratch.acc[..n];
             let acc_w = &mut s.scratch.acc_w[..n];
@@ -271,48 +254,33 @@ impl<'a> Scene<'a> {
             // two-disk sweep of a step without a rebuild).
             let still = m == Mat2::identity() && origin == Vec2::zeros();
             // `$keep`, `$keep_w`: the old accelerations are kept (literals,
-            // so that the loops do not test them per particle).
-            macro_rules! drift {
-                ($k:ident, $o:expr, $keep:expr, $keep_w:expr) => {{
-                    let o = $o;
-                    let a = sf[o] * im[$k];
-                    let alpha = st[o] * ii[$k];
-                    let vd = sv[o] + a * pre;
-                    let wd = sw[o] + alpha * pre;
-                    let x = origin + m * (x_src[$k] - origin) + vd * dt;
-                    dx_[$k] = x;
-                    dv[$k] = vd;
-                    let th = sth[o] + wd * dt;
-                    dth[$k] = th;
-                    dw[$k] = wd;
-                    if $keep {
-                        acc[$k] = a * dt;
-                    }
-                    if $keep_w {
-                        acc_w[$k] = alpha * dt;
-                    }
-                    df[$k] = Vec2::zeros();
-                    dt_[$k] = 0.0;
-                    // A non-finite `vd` or `wd` makes `x` or `th` non-finite
-                    // too (also at dt = 0, where `inf * 0` is NaN).
-                    check += finite_probe(x.x) + finite_probe(x.y) + finite_probe(th);
-                }};
-            }
+            // so that the loops do not test them per particle). Every array
+            // is cut to `n`, so the compiler drops the bounds checks of the
+            // loop without a rebuild (source index `k`).
             macro_rules! drift_all {
-                ($keep:expr, $keep_w:expr) => {
+                ($keep:expr, $keep_w:expr) => {{
+                    let mut d = super::sweeps::DriftArrays::cut::<$keep, $keep_w>(
+                        src,
+                        dst,
+                        (im, ii),
+                        (acc, acc_w),
+                        n,
+                    );
                     match perm {
                         Some(pm) => {
                             for k in 0..n {
-                                drift!(k, pm[k] as usize, $keep, $keep_w);
+                                let x0 = origin + m * (x_src[k] - origin);
+                                check += d.disk::<$keep, $keep_w>(k, pm[k] as usize, x0, pre, dt);
                             }
                         }
                         None => {
                             for k in 0..n {
-                                drift!(k, k, $keep, $keep_w);
+                                let x0 = origin + m * (x_src[k] - origin);
+                                check += d.disk::<$keep, $keep_w>(k, k, x0, pre, dt);
                             }
                         }
                     }
-                };
+                }};
             }
             if perm.is_none() && still {
                 let kept = super::sweeps::Kept {

@@ -265,31 +265,24 @@ unsafe fn still_drift_avx(
 unsafe fn still_drift_four<const KEEP: bool, const KEEP_W: bool>(
     src: &Dynamic,
     dst: &mut Dynamic,
-    (im, ii): (&[Real], &[Real]),
-    (acc, acc_w): (&mut [Vec2], &mut [Real]),
+    m: (&[Real], &[Real]),
+    kept: (&mut [Vec2], &mut [Real]),
     (pre, dt): (Real, Real),
     n: usize,
 ) -> Real {
     use core::arch::x86_64::*;
-    let (sx, sv, sth, sw, sf, st) = (
-        &src.x[..n],
-        &src.v[..n],
-        &src.theta[..n],
-        &src.omega[..n],
-        &src.f[..n],
-        &src.torque[..n],
-    );
-    let (dx, dv, dth, dw, df, dtq) = (
-        &mut dst.x[..n],
-        &mut dst.v[..n],
-        &mut dst.theta[..n],
-        &mut dst.omega[..n],
-        &mut dst.f[..n],
-        &mut dst.torque[..n],
-    );
-    let (im, ii) = (&im[..n], &ii[..n]);
-    let acc = if KEEP { &mut acc[..n] } else { acc };
-    let acc_w = if KEEP_W { &mut acc_w[..n] } else { acc_w };
+    let mut d = DriftArrays::cut::<KEEP, KEEP_W>(src, dst, m, kept, n);
+    let DriftArrays {
+        sx,
+        sv,
+        sth,
+        sw,
+        sf,
+        st,
+        im,
+        ii,
+        ..
+    } = d;
     let even = n & !1;
     let (pre2, dt2) = (_mm_set1_pd(pre), _mm_set1_pd(dt));
     let (pre4, dt4) = (_mm256_set1_pd(pre), _mm256_set1_pd(dt));
@@ -307,24 +300,24 @@ unsafe fn still_drift_four<const KEEP: bool, const KEEP_W: bool>(
             );
             let vd = _mm256_add_pd(_mm256_loadu_pd(v2(sv)), _mm256_mul_pd(a, pre4));
             let x = _mm256_add_pd(_mm256_loadu_pd(v2(sx)), _mm256_mul_pd(vd, dt4));
-            _mm256_storeu_pd(v2m(dx), x);
-            _mm256_storeu_pd(v2m(dv), vd);
+            _mm256_storeu_pd(v2m(d.dx), x);
+            _mm256_storeu_pd(v2m(d.dv), vd);
             let alpha = _mm_mul_pd(
                 _mm_loadu_pd(st.as_ptr().add(k)),
                 _mm_loadu_pd(ii.as_ptr().add(k)),
             );
             let wd = _mm_add_pd(_mm_loadu_pd(sw.as_ptr().add(k)), _mm_mul_pd(alpha, pre2));
             let th = _mm_add_pd(_mm_loadu_pd(sth.as_ptr().add(k)), _mm_mul_pd(wd, dt2));
-            _mm_storeu_pd(dth.as_mut_ptr().add(k), th);
-            _mm_storeu_pd(dw.as_mut_ptr().add(k), wd);
+            _mm_storeu_pd(d.dth.as_mut_ptr().add(k), th);
+            _mm_storeu_pd(d.dw.as_mut_ptr().add(k), wd);
             if KEEP {
-                _mm256_storeu_pd(v2m(acc), _mm256_mul_pd(a, dt4));
+                _mm256_storeu_pd(v2m(d.acc), _mm256_mul_pd(a, dt4));
             }
             if KEEP_W {
-                _mm_storeu_pd(acc_w.as_mut_ptr().add(k), _mm_mul_pd(alpha, dt2));
+                _mm_storeu_pd(d.acc_w.as_mut_ptr().add(k), _mm_mul_pd(alpha, dt2));
             }
-            _mm256_storeu_pd(v2m(df), _mm256_setzero_pd());
-            _mm_storeu_pd(dtq.as_mut_ptr().add(k), _mm_setzero_pd());
+            _mm256_storeu_pd(v2m(d.df), _mm256_setzero_pd());
+            _mm_storeu_pd(d.dtq.as_mut_ptr().add(k), _mm_setzero_pd());
             px = _mm256_add_pd(px, _mm256_sub_pd(x, x));
             pt = _mm_add_pd(pt, _mm_sub_pd(th, th));
         }
@@ -341,25 +334,7 @@ unsafe fn still_drift_four<const KEEP: bool, const KEEP_W: bool>(
     let mut probe: Real = lanes.iter().sum();
     // The last disk of an odd count, as the one-disk loop takes it.
     for k in even..n {
-        let a = sf[k] * im[k];
-        let alpha = st[k] * ii[k];
-        let vd = sv[k] + a * pre;
-        let wd = sw[k] + alpha * pre;
-        let x = sx[k] + vd * dt;
-        dx[k] = x;
-        dv[k] = vd;
-        let th = sth[k] + wd * dt;
-        dth[k] = th;
-        dw[k] = wd;
-        if KEEP {
-            acc[k] = a * dt;
-        }
-        if KEEP_W {
-            acc_w[k] = alpha * dt;
-        }
-        df[k] = Vec2::zeros();
-        dtq[k] = 0.0;
-        probe += finite_probe(x.x) + finite_probe(x.y) + finite_probe(th);
+        probe += d.one::<KEEP, KEEP_W>(k, pre, dt);
     }
     probe
 }
@@ -381,67 +356,119 @@ fn still_drift_kept(
     }
 }
 
+/// The arrays of a drift, each cut to the disk count (the kept
+/// accelerations only where kept).
+pub(crate) struct DriftArrays<'a, 'b> {
+    sx: &'a [Vec2],
+    sv: &'a [Vec2],
+    sth: &'a [Real],
+    sw: &'a [Real],
+    sf: &'a [Vec2],
+    st: &'a [Real],
+    im: &'a [Real],
+    ii: &'a [Real],
+    dx: &'b mut [Vec2],
+    dv: &'b mut [Vec2],
+    dth: &'b mut [Real],
+    dw: &'b mut [Real],
+    df: &'b mut [Vec2],
+    dtq: &'b mut [Real],
+    acc: &'b mut [Vec2],
+    acc_w: &'b mut [Real],
+}
+
+impl<'a, 'b> DriftArrays<'a, 'b> {
+    /// The arrays of `src` and `dst` cut to `n` disks; the kept
+    /// accelerations cut only where `KEEP` and `KEEP_W` say they are kept.
+    #[inline(always)]
+    pub(crate) fn cut<const KEEP: bool, const KEEP_W: bool>(
+        src: &'a Dynamic,
+        dst: &'b mut Dynamic,
+        (im, ii): (&'a [Real], &'a [Real]),
+        (acc, acc_w): (&'b mut [Vec2], &'b mut [Real]),
+        n: usize,
+    ) -> Self {
+        DriftArrays {
+            sx: &src.x[..n],
+            sv: &src.v[..n],
+            sth: &src.theta[..n],
+            sw: &src.omega[..n],
+            sf: &src.f[..n],
+            st: &src.torque[..n],
+            im: &im[..n],
+            ii: &ii[..n],
+            dx: &mut dst.x[..n],
+            dv: &mut dst.v[..n],
+            dth: &mut dst.theta[..n],
+            dw: &mut dst.omega[..n],
+            df: &mut dst.f[..n],
+            dtq: &mut dst.torque[..n],
+            acc: if KEEP { &mut acc[..n] } else { acc },
+            acc_w: if KEEP_W { &mut acc_w[..n] } else { acc_w },
+        }
+    }
+
+    /// The drift of disk `k` in a still cell; returns its finiteness probe.
+    #[inline(always)]
+    fn one<const KEEP: bool, const KEEP_W: bool>(&mut self, k: usize, pre: Real, dt: Real) -> Real {
+        self.disk::<KEEP, KEEP_W>(k, k, self.sx[k], pre, dt)
+    }
+
+    /// The drift of disk `k` from the state of source disk `o` (the same
+    /// disk before a re-ordering), its position carried to `x0` by the
+    /// cell's map: `x = x0 + vd dt`. Returns its finiteness probe (a
+    /// non-finite `vd` or `wd` makes `x` or `th` non-finite too, also at
+    /// dt = 0, where `inf * 0` is NaN).
+    #[inline(always)]
+    pub(crate) fn disk<const KEEP: bool, const KEEP_W: bool>(
+        &mut self,
+        k: usize,
+        o: usize,
+        x0: Vec2,
+        pre: Real,
+        dt: Real,
+    ) -> Real {
+        let a = self.sf[o] * self.im[k];
+        let alpha = self.st[o] * self.ii[k];
+        let vd = self.sv[o] + a * pre;
+        let wd = self.sw[o] + alpha * pre;
+        let x = x0 + vd * dt;
+        self.dx[k] = x;
+        self.dv[k] = vd;
+        let th = self.sth[o] + wd * dt;
+        self.dth[k] = th;
+        self.dw[k] = wd;
+        if KEEP {
+            self.acc[k] = a * dt;
+        }
+        if KEEP_W {
+            self.acc_w[k] = alpha * dt;
+        }
+        self.df[k] = Vec2::zeros();
+        self.dtq[k] = 0.0;
+        finite_probe(x.x) + finite_probe(x.y) + finite_probe(th)
+    }
+}
+
 #[inline(always)]
 fn still_drift_body<const KEEP: bool, const KEEP_W: bool>(
     src: &Dynamic,
     dst: &mut Dynamic,
-    (im, ii): (&[Real], &[Real]),
-    (acc, acc_w): (&mut [Vec2], &mut [Real]),
+    m: (&[Real], &[Real]),
+    kept: (&mut [Vec2], &mut [Real]),
     (pre, dt): (Real, Real),
     n: usize,
 ) -> Real {
-    let (sx, sv, sth, sw, sf, st) = (
-        &src.x[..n],
-        &src.v[..n],
-        &src.theta[..n],
-        &src.omega[..n],
-        &src.f[..n],
-        &src.torque[..n],
-    );
-    let (dx, dv, dth, dw, df, dtq) = (
-        &mut dst.x[..n],
-        &mut dst.v[..n],
-        &mut dst.theta[..n],
-        &mut dst.omega[..n],
-        &mut dst.f[..n],
-        &mut dst.torque[..n],
-    );
-    let (im, ii) = (&im[..n], &ii[..n]);
-    let acc = if KEEP { &mut acc[..n] } else { acc };
-    let acc_w = if KEEP_W { &mut acc_w[..n] } else { acc_w };
+    let mut d = DriftArrays::cut::<KEEP, KEEP_W>(src, dst, m, kept, n);
     let mut probe = [0.0; 2];
-    macro_rules! one {
-        ($k:expr, $l:expr) => {{
-            let (k, l) = ($k, $l);
-            let a = sf[k] * im[k];
-            let alpha = st[k] * ii[k];
-            let vd = sv[k] + a * pre;
-            let wd = sw[k] + alpha * pre;
-            let x = sx[k] + vd * dt;
-            dx[k] = x;
-            dv[k] = vd;
-            let th = sth[k] + wd * dt;
-            dth[k] = th;
-            dw[k] = wd;
-            if KEEP {
-                acc[k] = a * dt;
-            }
-            if KEEP_W {
-                acc_w[k] = alpha * dt;
-            }
-            df[k] = Vec2::zeros();
-            dtq[k] = 0.0;
-            probe[l] += finite_probe(x.x) + finite_probe(x.y) + finite_probe(th);
-        }};
-    }
     let mut k = 0;
     while k + 1 < n {
-        one!(k, 0);
-        one!(k + 1, 1);
+        probe[0] += d.one::<KEEP, KEEP_W>(k, pre, dt);
+        probe[1] += d.one::<KEEP, KEEP_W>(k + 1, pre, dt);
         k += 2;
     }
     if k < n {
-        one!(k, 0);
+        probe[0] += d.one::<KEEP, KEEP_W>(k, pre, dt);
     }
     probe[0] + probe[1]
 }
