@@ -93,7 +93,10 @@ fn below_ratio(delta: Real, rmin: Real, max: Real) -> bool {
 #[inline(always)]
 fn indices_below(pairs: &[[u32; 2]], n: usize) -> bool {
     let top = pairs.iter().fold(0u32, |m, p| m.max(p[0]).max(p[1]));
-    pairs.is_empty() || (top as usize) < n
+    // Compared as `u32`: cutting `top` to a narrower `usize` could pass an
+    // index the loops then read beyond `n`. A count above `u32::MAX` is
+    // above every index.
+    pairs.is_empty() || u32::try_from(n).map_or(true, |n| top < n)
 }
 
 /// Largest history length ([`ContactLaw::HISTORY`]) the force loops
@@ -200,7 +203,8 @@ pub(crate) fn pair_forces_listed<L: ContactLaw>(
     #[cfg(not(target_arch = "x86_64"))]
     let _ = lanes;
     let mut st = match lanes {
-        // SAFETY: `Four` comes from `Lanes::detect` only, which found AVX.
+        // SAFETY: `Four` comes from `Lanes::detect`, which found AVX
+        // (directly, or through `Scene::set_lanes`, which checks it).
         #[cfg(target_arch = "x86_64")]
         Lanes::Four => unsafe { listed_avx(law, b, fr, io, flags)? },
         _ => pair_loop_for!(true, false, flags, (law, b, fr, io))?,

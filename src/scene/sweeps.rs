@@ -1,11 +1,14 @@
 //! The per-disk loops of most steps, two disks at a time: the drift in a
 //! still cell without a rebuild, and the kick without damping, gravity, old
-//! accelerations or statistics. The compiler then packs the two disks'
-//! operations into one vector operation (compiled for AVX where
-//! [`crate::lanes::Lanes::detect`] found it); every lane is the same IEEE
-//! operation as the one-disk loop's, so the results are the same bits. The
-//! bodies are macros, not closures: a closure would not be compiled for
-//! AVX.
+//! accelerations or statistics. With AVX (where
+//! [`crate::lanes::Lanes::detect`] found it) they are written in its
+//! intrinsics, two disks per 256-bit operation (a disk's velocity, position
+//! or force is two neighbouring reals); elsewhere as two-disk loops of
+//! plain Rust, which the compiler packs into SSE2 operations. Every lane is
+//! the same IEEE operation as the one-disk loop's, so the results are the
+//! same bits. The plain-Rust bodies are macros or `#[inline(always)]`
+//! functions, not closures: a closure would not be compiled for AVX (the
+//! AVX loops' two closures only compute pointers).
 
 use super::Dynamic;
 use crate::geom::{Real, Vec2};
@@ -41,7 +44,9 @@ pub(crate) fn plain_kick(
 ) -> KickBounds {
     #[cfg(target_arch = "x86_64")]
     if wide {
-        // SAFETY: `wide` is set only where `Lanes::detect` found AVX.
+        // SAFETY: `wide` is set only for `Lanes::Four`, which comes from
+        // `Lanes::detect` finding AVX (directly, or through
+        // `Scene::set_lanes`, which checks it).
         return unsafe { plain_kick_avx(f, t, v, w, (im, ii), c) };
     }
     let _ = wide;
@@ -50,10 +55,13 @@ pub(crate) fn plain_kick(
 
 /// `[a0, a0, a1, a1]` of `[a0, a1]`: one value per disk spread over its
 /// two vector components.
+///
+/// # Safety
+/// The processor has AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 #[inline]
-fn spread(a: core::arch::x86_64::__m128d) -> core::arch::x86_64::__m256d {
+unsafe fn spread(a: core::arch::x86_64::__m128d) -> core::arch::x86_64::__m256d {
     use core::arch::x86_64::{_mm256_set_m128d, _mm_unpackhi_pd, _mm_unpacklo_pd};
     _mm256_set_m128d(_mm_unpackhi_pd(a, a), _mm_unpacklo_pd(a, a))
 }
@@ -230,7 +238,9 @@ pub(crate) fn still_drift(
 ) -> Real {
     #[cfg(target_arch = "x86_64")]
     if wide {
-        // SAFETY: `wide` is set only where `Lanes::detect` found AVX.
+        // SAFETY: `wide` is set only for `Lanes::Four`, which comes from
+        // `Lanes::detect` finding AVX (directly, or through
+        // `Scene::set_lanes`, which checks it).
         return unsafe { still_drift_avx(src, dst, (im, ii), kept, (pre, dt), n) };
     }
     let _ = wide;
