@@ -253,16 +253,17 @@ struct PairIo<'a, 'b> {
 /// Without `AFFINE` the cell's velocity gradient is zero and its term of
 /// the relative velocity, `L b`, is left out (it would add zeros). With
 /// `WEIGHTED` the dashpots see `v + eval_weight v_eval` (the frame's weight
-/// is not 0), otherwise `v`. With `WIDE` (only inside [`listed_avx`]) the roots and normals are taken four
-/// at a time, otherwise [`Lanes::baseline`] at a time.
+/// is not 0), otherwise `v`. With `WIDE` (only inside [`listed_avx`]) the
+/// roots and normals are taken four at a time, otherwise
+/// [`Lanes::baseline`] at a time.
 ///
 /// Every array is cut to the length the loop indexes and every pair index
-/// is checked against the body count before the passes. Each contact updates the
-/// force and torque arrays of both disks in place, with no branch: holding
-/// `i`'s sums in registers over a run of pairs sharing `i` needs a test for
-/// the end of the run, which is as unpredictable as the run lengths and
-/// mispredicted about once per disk and step (docs/PERFORMANCE.md, fifth
-/// round).
+/// is checked against the body count before the passes. Each contact
+/// updates the force and torque arrays of both disks in place, with no
+/// branch: holding `i`'s sums in registers over a run of pairs sharing `i`
+/// needs a test for the end of the run, which is as unpredictable as the
+/// run lengths and mispredicted about once per disk and step
+/// (docs/PERFORMANCE.md, fifth round).
 #[inline(always)]
 fn pair_loop<
     L: ContactLaw,

@@ -1,7 +1,7 @@
 //! The transactional step: rebuild test, rebuild, drift, forces, kick,
 //! commit.
 
-use super::sweeps::finite_probe;
+use super::sweeps::{finite_probe, select_max};
 use super::{Dynamic, Scene};
 use crate::cell::BinGrid;
 use crate::contact::{ContactLaw, Elastic};
@@ -468,8 +468,8 @@ impl<'a> Scene<'a> {
                         // way (and fails the step below), and a select is
                         // one instruction.
                         let a2 = (fd.x * fd.x + fd.y * fd.y) * im * im;
-                        v_max = if v2 > v_max { v2 } else { v_max };
-                        a_max = if a2 > a_max { a2 } else { a_max };
+                        v_max = select_max(v_max, v2);
+                        a_max = select_max(a_max, a2);
                         // A non-finite force or torque makes `v` or `w`
                         // non-finite too (`inf * 0` is NaN where the inverse
                         // mass or the step is 0).

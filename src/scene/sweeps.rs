@@ -23,6 +23,23 @@ pub(crate) struct KickBounds {
     pub probe: Real,
 }
 
+/// `x` where it is above `m`, otherwise `m`: a running maximum as a
+/// select (one instruction; a NaN `x` never wins, and fails the probe).
+#[inline(always)]
+pub(crate) fn select_max(m: Real, x: Real) -> Real {
+    if x > m {
+        x
+    } else {
+        m
+    }
+}
+
+/// The largest of a lane's running maxima (which start at 0).
+#[inline(always)]
+fn top<const L: usize>(m: [Real; L]) -> Real {
+    m.iter().fold(0.0, |a, &b| select_max(a, b))
+}
+
 /// `x - x`: 0 for a finite `x`, NaN for an infinite or NaN one. Summed over
 /// values it stays exactly 0 in any order unless one is not finite.
 #[inline(always)]
@@ -69,16 +86,8 @@ unsafe fn spread(a: core::arch::x86_64::__m128d) -> core::arch::x86_64::__m256d 
 /// Two sets of kick bounds as one (maxima as selects, probes summed).
 fn merge(a: KickBounds, b: KickBounds) -> KickBounds {
     KickBounds {
-        v2_max: if b.v2_max > a.v2_max {
-            b.v2_max
-        } else {
-            a.v2_max
-        },
-        a2_max: if b.a2_max > a.a2_max {
-            b.a2_max
-        } else {
-            a.a2_max
-        },
+        v2_max: select_max(a.v2_max, b.v2_max),
+        a2_max: select_max(a.a2_max, b.a2_max),
         probe: a.probe + b.probe,
     }
 }
@@ -147,7 +156,6 @@ unsafe fn plain_kick_avx(
             _mm256_add_pd(pv, _mm256_set_m128d(_mm_setzero_pd(), pw)),
         );
     }
-    let top = |m: [Real; 4]| m.iter().fold(0.0, |a, &b| if b > a { b } else { a });
     let head = KickBounds {
         v2_max: top(lanes[0]),
         a2_max: top(lanes[1]),
@@ -191,9 +199,8 @@ fn plain_kick_body(
             w[k] = wk;
             let v2 = vk.x * vk.x + vk.y * vk.y;
             let a2 = (fk.x * fk.x + fk.y * fk.y) * imk * imk;
-            // Selects: a NaN never wins (and fails the probe).
-            v2m[l] = if v2 > v2m[l] { v2 } else { v2m[l] };
-            a2m[l] = if a2 > a2m[l] { a2 } else { a2m[l] };
+            v2m[l] = select_max(v2m[l], v2);
+            a2m[l] = select_max(a2m[l], a2);
             probe[l] += finite_probe(vk.x) + finite_probe(vk.y) + finite_probe(wk);
         }};
     }
@@ -206,7 +213,6 @@ fn plain_kick_body(
     if k < n {
         one!(k, 0);
     }
-    let top = |m: [Real; 2]| if m[1] > m[0] { m[1] } else { m[0] };
     KickBounds {
         v2_max: top(v2m),
         a2_max: top(a2m),
