@@ -1,7 +1,8 @@
 //! Steps one of the bench scenes many times, for profilers and quick
-//! timings: `cargo run --release --example step_profile -- dense|gas
+//! timings: `cargo run --release --example step_profile -- dense|gas|dilute
 //! frictional|frictionless [n] [steps] [skin]` (defaults: dense frictional
-//! 4000 2000, the bench's skin 0.1), in blocks of one `Scene::run` each
+//! 4000 2000, the bench's skin 0.1; `dilute` is built by 30 000 driven steps
+//! of the gas, about 2 s at 4 000 disks), in blocks of one `Scene::run` each
 //! (`DEM2D_STEP=1`: `Scene::step` one by one; `DEM2D_ZETA=z`: the timed
 //! steps with normal damping ratio `z`, e.g. 0 for the undamped law of the
 //! LAMMPS comparison; `DEM2D_LANES=1|2|4`: the pair loop's roots and
@@ -89,6 +90,7 @@ fn main() {
     let skin: Option<Real> = args.get(5).and_then(|s| s.parse().ok());
     let mut sc = match kind {
         "gas" => common::gas(n, frictional),
+        "dilute" => common::dilute(n, frictional),
         _ => common::dense(n, frictional),
     };
     if let Some(skin) = skin {

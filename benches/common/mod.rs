@@ -1,7 +1,8 @@
 //! The benchmark scenes of `benches/step.rs`, shared with
 //! `examples/lammps_compare` and `examples/step_profile.rs`: periodic polydisperse assemblies (sizes
-//! 0.45-1.40 D50, D50 = 1), a dense jammed packing and a dilute gas
-//! (packing fraction 0.80), frictional (mu = 0.5, kt = kn) or frictionless.
+//! 0.45-1.40 D50, D50 = 1), a dense jammed packing and a gas (packing
+//! fraction 0.80), as compressed or dilute (after driven steps),
+//! frictional (mu = 0.5, kt = kn) or frictionless.
 #![allow(dead_code)]
 
 use dem2d::cell::Cell;
@@ -91,8 +92,8 @@ pub fn compress(sc: &mut Scene, phi: Real) {
     sc.set_params(p).unwrap();
 }
 
-/// A driven dilute gas: packing fraction 0.80, random velocities of rms
-/// ~0.3 (D50 per unit time).
+/// A gas at packing fraction 0.80, just compressed (about 1.5 contacts per
+/// disk), with random velocities of rms ~0.3 (D50 per unit time).
 pub fn gas(n: usize, frictional: bool) -> Scene<'static> {
     let mut sc = loose(n, frictional);
     compress(&mut sc, 0.80);
@@ -119,5 +120,51 @@ pub fn dense(n: usize, frictional: bool) -> Scene<'static> {
     let mut p = *sc.params();
     p.damping.local = 0.0;
     sc.set_params(p).unwrap();
+    sc
+}
+
+/// Kinetic temperature of the translational motion, `sum m v^2 / (2N - 2)`
+/// (two degrees of freedom per disk, less the two of the centre of mass,
+/// as LAMMPS's `compute temp` in 2d).
+pub fn temperature(sc: &Scene) -> Real {
+    let s: Real = sc
+        .velocities()
+        .iter()
+        .zip(sc.inverse_masses())
+        .map(|(v, im)| v.norm_squared() / im)
+        .sum();
+    s / (2.0 * sc.len() as Real - 2.0)
+}
+
+/// Scales translational velocities to temperature `t` (LAMMPS `fix
+/// temp/rescale N t t 0.0 1.0`: window 0, fraction 1; spins untouched).
+pub fn rescale(sc: &mut Scene, t: Real) {
+    let f = (t / temperature(sc)).sqrt();
+    sc.scale_velocities(f).unwrap();
+}
+
+/// Steps between two rescalings of a driven gas.
+pub const RESCALE_EVERY: usize = 50;
+
+/// Driven steps that make the dilute gas: the compressed start dissolves
+/// after about 10 000 of them at 4 000 disks.
+pub const DILUTE_STEPS: usize = 30_000;
+
+/// `steps` steps (a multiple of [`RESCALE_EVERY`]) at the default time
+/// step, the translational temperature rescaled to its first value every
+/// [`RESCALE_EVERY`] steps.
+pub fn drive(sc: &mut Scene, steps: usize) {
+    let (dt, t0) = (sc.default_time_step(), temperature(sc));
+    for _ in 0..steps / RESCALE_EVERY {
+        sc.run(dt, RESCALE_EVERY).unwrap();
+        rescale(sc, t0);
+    }
+}
+
+/// The driven dilute gas: [`gas`] after [`DILUTE_STEPS`] driven steps
+/// ([`drive`]), 0.2-0.4 contacts per disk.
+pub fn dilute(n: usize, frictional: bool) -> Scene<'static> {
+    let mut sc = gas(n, frictional);
+    drive(&mut sc, DILUTE_STEPS);
     sc
 }

@@ -84,6 +84,7 @@
 mod common;
 mod interleave;
 
+use common::{rescale, temperature, DILUTE_STEPS};
 use dem2d::cell::Cell;
 use dem2d::contact::LinearCoulomb;
 use dem2d::geom::{Real, Vec2};
@@ -99,8 +100,8 @@ const KN: Real = 1e5;
 const KT: Real = 1e5;
 const MU: Real = 0.5;
 const ZETA: Real = 0.1;
-/// Steps between two temperature rescalings of the gas.
-const RESCALE_EVERY: u64 = 50;
+/// Steps between two temperature rescalings of the gas (as `common`'s).
+const RESCALE_EVERY: u64 = common::RESCALE_EVERY as u64;
 
 fn law(zeta: Real) -> LinearCoulomb {
     LinearCoulomb {
@@ -467,25 +468,6 @@ fn wrap(x: Real, side: Real) -> Real {
     }
 }
 
-/// Translational temperature as LAMMPS's `compute temp` defines it in 2D:
-/// `sum m v^2 / (2 N - 2)` (k_B = 1, the centre-of-mass degrees removed).
-fn temperature(sc: &Scene) -> Real {
-    let s: Real = sc
-        .velocities()
-        .iter()
-        .zip(sc.inverse_masses())
-        .map(|(v, im)| v.norm_squared() / im)
-        .sum();
-    s / (2.0 * sc.len() as Real - 2.0)
-}
-
-/// Scales translational velocities to temperature `t` (LAMMPS `fix
-/// temp/rescale N t t 0.0 1.0`: window 0, fraction 1; spins untouched).
-fn rescale(sc: &mut Scene, t: Real) {
-    let f = (t / temperature(sc)).sqrt();
-    sc.scale_velocities(f).unwrap();
-}
-
 // ---------------------------------------------------------------- scenes
 
 #[derive(Clone, Copy, PartialEq)]
@@ -497,12 +479,6 @@ enum Kind {
     /// instead of about 1.5).
     Dilute,
 }
-
-/// Steps of the driven gas (the comparison's damped law, rescaled every
-/// [`RESCALE_EVERY`] steps to its first temperature) that make the dilute
-/// state: the compressed start dissolves after about 10 000 of them at
-/// 4 000 disks.
-const DILUTE_STEPS: usize = 30_000;
 
 impl Kind {
     fn name(self) -> &'static str {
@@ -595,12 +571,10 @@ fn built(kind: Kind, n: usize, work: &Path) -> (State, PathBuf, String) {
         Kind::Dense => State::of(&common::dense(n, true)),
         Kind::Gas => State::of(&common::gas(n, true)),
         Kind::Dilute => {
+            // The comparison's law (with the same skin whatever `--skin`
+            // says, so that the cached state does not depend on it).
             let mut sc = State::of(&common::gas(n, true)).scene(0.1, ZETA);
-            let (dt, t0) = (sc.default_time_step(), temperature(&sc));
-            for _ in 0..DILUTE_STEPS / RESCALE_EVERY as usize {
-                sc.run(dt, RESCALE_EVERY as usize).unwrap();
-                rescale(&mut sc, t0);
-            }
+            common::drive(&mut sc, DILUTE_STEPS);
             eprintln!(
                 "dilute n={n}: {} contacts per disk after {DILUTE_STEPS} steps",
                 sc.last_stats().contacts as f64 / n as f64
