@@ -8,9 +8,9 @@ use dem2d::integrate::{Damping, Integrator};
 use dem2d::scene::{RunError, Scene};
 use dem2d::Status;
 
-/// A compressing frictional gas with random motion; `damping`, gravity and
-/// the integrator select the step's variants.
-fn sample(damping: Damping, gravity: bool, integrator: Integrator) -> Scene<'static> {
+/// A frictional gas with random motion in a cell of velocity gradient `l`;
+/// `damping`, gravity and the integrator select the step's variants.
+fn sample(damping: Damping, gravity: bool, integrator: Integrator, l: Mat2) -> Scene<'static> {
     let mut sc = gas(150, 0.4, 0.6, 0.42, coulomb(1e4, 1e4, 0.5, 0.1), 11);
     let mut p = *sc.params();
     p.skin = 0.08;
@@ -25,8 +25,14 @@ fn sample(damping: Damping, gravity: bool, integrator: Integrator) -> Scene<'sta
         let v = Vec2::new(rng.uniform() - 0.5, rng.uniform() - 0.5);
         sc.set_motion(k, v, rng.uniform() - 0.5).unwrap();
     }
-    sc.set_velocity_gradient(Mat2::identity() * -0.05).unwrap();
+    sc.set_velocity_gradient(l).unwrap();
     sc
+}
+
+/// The cells of the tests: compressing, and still (where the steps of a
+/// run write the next drift ahead with the kick).
+fn cells() -> [Mat2; 2] {
+    [Mat2::identity() * -0.05, Mat2::zeros()]
 }
 
 #[test]
@@ -44,9 +50,11 @@ fn a_run_is_the_same_steps_bit_for_bit() {
         ),
         (Damping::NONE, false, Integrator::ForwardEuler),
     ];
-    for (damping, gravity, integrator) in variants {
-        let mut a = sample(damping, gravity, integrator);
-        let mut b = sample(damping, gravity, integrator);
+    for ((damping, gravity, integrator), l) in
+        variants.into_iter().flat_map(|v| cells().map(|l| (v, l)))
+    {
+        let mut a = sample(damping, gravity, integrator, l);
+        let mut b = sample(damping, gravity, integrator, l);
         let dt = 0.2 * a.critical_time_step();
         let mut rebuilds = 0;
         for _ in 0..400 {
@@ -58,23 +66,33 @@ fn a_run_is_the_same_steps_bit_for_bit() {
         assert!(rebuilds > 1, "the runs rebuild their lists");
         assert!(
             snapshot(&a) == snapshot(&b),
-            "{damping:?} {gravity} {integrator:?}"
+            "{damping:?} {gravity} {integrator:?} {l:?}"
         );
         // The last step's statistics are all there.
         assert_eq!(r.last, *a.last_stats());
         assert_eq!(*b.last_stats(), *a.last_stats());
-        assert!(r.last.kinetic_translational > 0.0 && r.last.mean_contact_force > 0.0);
+        assert!(r.last.kinetic_translational > 0.0 && r.last.mean_contact_force >= 0.0);
+        // The compressed gas has contacts at its last step.
+        assert!(l == Mat2::zeros() || r.last.mean_contact_force > 0.0);
         assert_eq!(a.time(), b.time());
     }
 }
 
 #[test]
 fn a_failing_run_stops_after_the_last_good_step() {
+    for l in cells() {
+        failing_run(l);
+    }
+}
+
+/// A run in a cell of velocity gradient `l` that fails, against the same
+/// steps one by one.
+fn failing_run(l: Mat2) {
     // A disk is sent at a listed neighbour, 0.035 per step (inside
     // the skin's 0.04), into an overlap beyond the limit within a few
     // steps. One by one first, to see where it fails.
     let aimed = || {
-        let mut sc = sample(Damping::NONE, false, Integrator::VelocityVerlet);
+        let mut sc = sample(Damping::NONE, false, Integrator::VelocityVerlet, l);
         let dt = 0.2 * sc.critical_time_step();
         sc.run(dt, 50).unwrap();
         // An overlap limit of 5 % of the smaller radius.

@@ -21,6 +21,7 @@
 mod access;
 mod checkpoint;
 mod config;
+mod kick_drift;
 mod measure;
 mod moduli;
 mod step;
@@ -104,6 +105,9 @@ struct Scratch<'a> {
 struct Storage<'a> {
     cur: Dynamic<'a>,
     nxt: Dynamic<'a>,
+    /// The next step's drift, written ahead by the steps of a run
+    /// ([`kick_drift`]); free otherwise.
+    ahead: Dynamic<'a>,
     stat: Static<'a>,
     stat_nxt: Static<'a>,
     list: PairList<'a>,
@@ -156,6 +160,7 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
     Ok(Storage {
         cur: dynamic(a, n)?,
         nxt: dynamic(a, n)?,
+        ahead: dynamic(a, n)?,
         stat: statics(a, n)?,
         stat_nxt: statics(a, n)?,
         list: PairList {

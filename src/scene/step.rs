@@ -83,9 +83,9 @@ impl<'a> Scene<'a> {
             return Err(Status::InvalidArgument);
         }
         if !self.forces_valid {
-            self.transact(0.0, true)?;
+            self.transact(0.0, true, false, None)?;
         }
-        self.transact(dt, true)
+        Ok(self.transact(dt, true, false, None)?.0)
     }
 
     /// Advances the scene by up to `steps` steps of `dt`, each a transaction
@@ -111,11 +111,18 @@ impl<'a> Scene<'a> {
             return Err(fail(0, Status::InvalidArgument));
         }
         if steps > 0 && !self.forces_valid {
-            self.transact(0.0, true).map_err(|e| fail(0, e))?;
+            self.transact(0.0, true, false, None)
+                .map_err(|e| fail(0, e))?;
         }
         let mut rebuilds = 0;
+        // Each step but the last may write the next one's drift ahead.
+        let mut ahead = None;
         for k in 0..steps {
-            let st = self.transact(dt, k + 1 == steps).map_err(|e| fail(k, e))?;
+            let last = k + 1 == steps;
+            let (st, next) = self
+                .transact(dt, last, !last, ahead)
+                .map_err(|e| fail(k, e))?;
+            ahead = next;
             rebuilds += st.rebuilt as usize;
         }
         Ok(RunStats {
@@ -128,12 +135,26 @@ impl<'a> Scene<'a> {
     /// Evaluates the forces of the current state without moving anything
     /// (a step of zero length).
     pub fn compute_forces(&mut self) -> Result<StepStats> {
-        self.transact(0.0, true)
+        Ok(self.transact(0.0, true, false, None)?.0)
     }
 
     /// One step; without `stats` the statistics of [`Scene::run`]'s
     /// intermediate steps are skipped (they read NaN).
-    fn transact(&mut self, dt: Real, stats: bool) -> Result<StepStats> {
+    ///
+    /// With `write_ahead` (another step of the same `dt` and parameters
+    /// follows, with nothing changed in between) a plain kick in a still
+    /// cell also writes the next step's drift into `ahead`
+    /// ([`super::kick_drift`]) and returns that drift's finiteness probe.
+    /// Given such a probe as `ahead`, the step takes that drift where its
+    /// own would be the same sweep (no rebuild, a still cell) instead of
+    /// drifting; either way the results are the same bits.
+    fn transact(
+        &mut self,
+        dt: Real,
+        stats: bool,
+        write_ahead: bool,
+        ahead: Option<Real>,
+    ) -> Result<(StepStats, Option<Real>)> {
         let p = self.params;
         let co = p.integrator.coefficients();
         let c_pre = co.pre;
@@ -231,6 +252,10 @@ impl<'a> Scene<'a> {
             None
         };
         let mut check: Real = 0.0;
+        // A still cell about the origin maps every position onto itself
+        // (`1 x + 0 y` is `x`), so its map is left out there (in the
+        // two-disk sweep of a step without a rebuild).
+        let still = m == Mat2::identity() && origin == Vec2::zeros();
         // The old accelerations are kept when an integrator needs them later.
         let eval_weight = if p.model.damping_ratio() > 0.0 || p.damping != Damping::NONE {
             co.eval
@@ -249,10 +274,6 @@ impl<'a> Scene<'a> {
             let acc_w = &mut s.scratch.acc_w[..n];
             let x_src = &x_src[..n];
             let pre = c_pre * dt;
-            // A still cell about the origin maps every position onto itself
-            // (`1 x + 0 y` is `x`), so its map is left out there (in the
-            // two-disk sweep of a step without a rebuild).
-            let still = m == Mat2::identity() && origin == Vec2::zeros();
             // `$keep`, `$keep_w`: the old accelerations are kept (literals,
             // so that the loops do not test them per particle). Every array
             // is cut to `n`, so the compiler drops the bounds checks of the
@@ -282,7 +303,12 @@ impl<'a> Scene<'a> {
                     }
                 }};
             }
-            if perm.is_none() && still {
+            if let Some(probe) = ahead.filter(|_| perm.is_none() && still) {
+                // The previous step wrote this drift ahead, with these
+                // accelerations kept.
+                core::mem::swap(&mut s.nxt, &mut s.ahead);
+                check = probe;
+            } else if perm.is_none() && still {
                 let kept = super::sweeps::Kept {
                     acc: keep_acc.then_some(acc),
                     acc_w: keep_acc_w.then_some(acc_w),
@@ -401,6 +427,7 @@ impl<'a> Scene<'a> {
         let mut ke_t = 0.0;
         let mut ke_r = 0.0;
         let mut check: Real = 0.0;
+        let mut wrote_ahead = None;
         {
             let (df, dtq, dv, dw) = (
                 &mut dst.f[..n],
@@ -492,6 +519,26 @@ impl<'a> Scene<'a> {
                 (false, true, true) => kick!(false, kick_acc, grav, true),
                 (false, true, false) => kick!(false, kick_acc, grav, false),
                 (false, false, true) => kick!(false, false, false, true),
+                // The next step's drift too, where it is the still sweep
+                // and keeps no angular accelerations (which a kick without
+                // damping or old accelerations never needs).
+                (false, false, false) if write_ahead && still && !keep_acc_w => {
+                    let (b, probe) = super::kick_drift::kick_drift(
+                        dst,
+                        &mut s.ahead,
+                        (ims, iis),
+                        keep_acc.then_some(&mut s.scratch.acc[..n]),
+                        super::kick_drift::KickDriftStep {
+                            kick: c_new_dt,
+                            pre: c_pre * dt,
+                            dt,
+                        },
+                        n,
+                        self.lanes == crate::lanes::Lanes::Four,
+                    );
+                    (v_max, a_max, check) = (b.v2_max, b.a2_max, b.probe);
+                    wrote_ahead = Some(probe);
+                }
                 (false, false, false) => {
                     let b = super::sweeps::plain_kick(
                         df,
@@ -582,7 +629,7 @@ impl<'a> Scene<'a> {
         // A list of skin 0 widened for this step is rebuilt at the next.
         self.list_valid = list_skin == p.skin;
         self.last = st;
-        Ok(st)
+        Ok((st, wrote_ahead))
     }
 
     /// The largest displacement of a disk since the last rebuild beyond the
@@ -870,6 +917,53 @@ mod tests {
                 ));
             }
             assert!(states.windows(2).all(|w| w[0] == w[1]));
+        }
+    }
+
+    /// In a still cell the steps of a run write the next drift ahead, the
+    /// next step takes it unless it rebuilds, and the state is the same, bit
+    /// for bit, as that of steps taken one by one; for every lane width,
+    /// with the dashpot (old accelerations kept) and without.
+    #[test]
+    fn drifts_written_ahead_are_taken_and_give_the_same_bits() {
+        use crate::lanes::Lanes;
+        for (lanes, zeta) in [Lanes::baseline(), Lanes::detect()]
+            .into_iter()
+            .flat_map(|l| [(l, 0.1), (l, 0.0)])
+        {
+            let make = || {
+                let mut sc = gas(Mat2::zeros());
+                sc.set_lanes(lanes).unwrap();
+                let mut p = *sc.params();
+                if let ContactModel::LinearCoulomb(law) = &mut p.model {
+                    law.damping_ratio = zeta;
+                }
+                p.skin = 0.2;
+                sc.set_params(p).unwrap();
+                sc.compute_forces().unwrap();
+                sc
+            };
+            let (mut a, mut b) = (make(), make());
+            let dt = 0.2 * a.critical_time_step();
+            let (mut taken, mut rebuilt) = (0, 0);
+            let mut ahead = None;
+            for _ in 0..600 {
+                let had = ahead.is_some();
+                let (st, next) = a.transact(dt, false, true, ahead).unwrap();
+                assert!(next.is_some(), "a plain kick in a still cell writes ahead");
+                taken += (had && !st.rebuilt) as usize;
+                rebuilt += st.rebuilt as usize;
+                ahead = next;
+                b.step(dt).unwrap();
+            }
+            assert!(
+                rebuilt > 2 && taken > 500,
+                "{taken} taken, {rebuilt} rebuilds"
+            );
+            assert_eq!(a.positions(), b.positions(), "{lanes:?} {zeta}");
+            assert_eq!(a.velocities(), b.velocities());
+            assert_eq!(a.spins(), b.spins());
+            assert_eq!(a.forces(), b.forces());
         }
     }
 }

@@ -36,7 +36,7 @@ pub(crate) fn select_max(m: Real, x: Real) -> Real {
 
 /// The largest of a lane's running maxima (which start at 0).
 #[inline(always)]
-fn top<const L: usize>(m: [Real; L]) -> Real {
+pub(crate) fn top<const L: usize>(m: [Real; L]) -> Real {
     m.iter().fold(0.0, |a, &b| select_max(a, b))
 }
 
@@ -78,13 +78,13 @@ pub(crate) fn plain_kick(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 #[inline]
-unsafe fn spread(a: core::arch::x86_64::__m128d) -> core::arch::x86_64::__m256d {
+pub(crate) unsafe fn spread(a: core::arch::x86_64::__m128d) -> core::arch::x86_64::__m256d {
     use core::arch::x86_64::{_mm256_set_m128d, _mm_unpackhi_pd, _mm_unpacklo_pd};
     _mm256_set_m128d(_mm_unpackhi_pd(a, a), _mm_unpacklo_pd(a, a))
 }
 
 /// Two sets of kick bounds as one (maxima as selects, probes summed).
-fn merge(a: KickBounds, b: KickBounds) -> KickBounds {
+pub(crate) fn merge(a: KickBounds, b: KickBounds) -> KickBounds {
     KickBounds {
         v2_max: select_max(a.v2_max, b.v2_max),
         a2_max: select_max(a.a2_max, b.a2_max),

@@ -1,0 +1,401 @@
+//! The plain kick of one step and the still-cell drift of the next in one
+//! sweep, for the steps of [`super::Scene::run`] before its last: the
+//! arrays both read (velocities, spins, forces, torques, inverse masses)
+//! are streamed once instead of twice. The drift goes into a buffer of its
+//! own, so the committed state and the one before it stay intact; the next
+//! step takes it only where its drift would be the same sweep (no rebuild,
+//! a still cell), and otherwise drifts as usual. Every operation is the
+//! one [`super::sweeps::plain_kick`] and [`super::sweeps::still_drift`]
+//! make, in the same order per disk, so the results are the same bits.
+
+use super::sweeps::{finite_probe, merge, select_max, top, KickBounds};
+use super::Dynamic;
+use crate::geom::{Real, Vec2};
+
+/// The step constants of the sweep: `kick` multiplies `f im` in the kick
+/// (the integrator's new-force weight times dt), `pre` and `dt` are the
+/// next step's drift weight of the old force (times dt) and its length.
+#[derive(Clone, Copy)]
+pub(crate) struct KickDriftStep {
+    pub kick: Real,
+    pub pre: Real,
+    pub dt: Real,
+}
+
+/// Kicks disks `0..n` of `now` in place (`v += f (kick im)`, `w += t (kick
+/// ii)`) and writes their next drift into `next`: `a = f im`, `vd = v + a
+/// pre`, `x += vd dt` (likewise spins and angles), forces and torques
+/// zeroed, `acc = a dt` where `acc` is given. Returns the kick's bounds and
+/// the drift's finiteness probe (see [`KickBounds::probe`]).
+pub(crate) fn kick_drift(
+    now: &mut Dynamic,
+    next: &mut Dynamic,
+    (im, ii): (&[Real], &[Real]),
+    acc: Option<&mut [Vec2]>,
+    s: KickDriftStep,
+    n: usize,
+    wide: bool,
+) -> (KickBounds, Real) {
+    #[cfg(target_arch = "x86_64")]
+    if wide {
+        // SAFETY: `wide` is set only for `Lanes::Four`, which comes from
+        // `Lanes::detect` finding AVX (directly, or through
+        // `Scene::set_lanes`, which checks it).
+        return unsafe {
+            match acc {
+                Some(a) => kick_drift_avx::<true>(now, next, (im, ii), a, s, n),
+                None => kick_drift_avx::<false>(now, next, (im, ii), &mut [], s, n),
+            }
+        };
+    }
+    let _ = wide;
+    match acc {
+        Some(a) => kick_drift_body::<true>(now, next, (im, ii), a, s, 0..n),
+        None => kick_drift_body::<false>(now, next, (im, ii), &mut [], s, 0..n),
+    }
+}
+
+/// The sweep over disks `range`, two at a time, in plain Rust. `acc` is
+/// read only with `KEEP`.
+#[inline(always)]
+fn kick_drift_body<const KEEP: bool>(
+    now: &mut Dynamic,
+    next: &mut Dynamic,
+    (im, ii): (&[Real], &[Real]),
+    acc: &mut [Vec2],
+    s: KickDriftStep,
+    range: core::ops::Range<usize>,
+) -> (KickBounds, Real) {
+    let n = range.end;
+    let (x, v, th, w) = (
+        &now.x[..n],
+        &mut now.v[..n],
+        &now.theta[..n],
+        &mut now.omega[..n],
+    );
+    let (f, t, im, ii) = (&now.f[..n], &now.torque[..n], &im[..n], &ii[..n]);
+    let (nx, nv, nth, nw) = (
+        &mut next.x[..n],
+        &mut next.v[..n],
+        &mut next.theta[..n],
+        &mut next.omega[..n],
+    );
+    let (nf, nt) = (&mut next.f[..n], &mut next.torque[..n]);
+    let acc = if KEEP { &mut acc[..n] } else { acc };
+    let (mut v2m, mut a2m) = ([0.0; 2], [0.0; 2]);
+    let (mut probe, mut drift) = ([0.0; 2], [0.0; 2]);
+    macro_rules! one {
+        ($k:expr, $l:expr) => {{
+            let (k, l) = ($k, $l);
+            let (imk, iik) = (im[k], ii[k]);
+            let (fk, tk) = (f[k], t[k]);
+            // The kick, as `plain_kick`.
+            let vk = v[k] + fk * (s.kick * imk);
+            let wk = w[k] + tk * (s.kick * iik);
+            v[k] = vk;
+            w[k] = wk;
+            let v2 = vk.x * vk.x + vk.y * vk.y;
+            let a2 = (fk.x * fk.x + fk.y * fk.y) * imk * imk;
+            v2m[l] = select_max(v2m[l], v2);
+            a2m[l] = select_max(a2m[l], a2);
+            probe[l] += finite_probe(vk.x) + finite_probe(vk.y) + finite_probe(wk);
+            // The drift, as `still_drift` from the kicked state.
+            let a = fk * imk;
+            let alpha = tk * iik;
+            let vd = vk + a * s.pre;
+            let wd = wk + alpha * s.pre;
+            let xn = x[k] + vd * s.dt;
+            let thn = th[k] + wd * s.dt;
+            nx[k] = xn;
+            nv[k] = vd;
+            nth[k] = thn;
+            nw[k] = wd;
+            if KEEP {
+                acc[k] = a * s.dt;
+            }
+            nf[k] = Vec2::zeros();
+            nt[k] = 0.0;
+            drift[l] += finite_probe(xn.x) + finite_probe(xn.y) + finite_probe(thn);
+        }};
+    }
+    let mut k = range.start;
+    while k + 1 < n {
+        one!(k, 0);
+        one!(k + 1, 1);
+        k += 2;
+    }
+    if k < n {
+        one!(k, 0);
+    }
+    let b = KickBounds {
+        v2_max: top(v2m),
+        a2_max: top(a2m),
+        probe: probe[0] + probe[1],
+    };
+    (b, drift[0] + drift[1])
+}
+
+/// [`kick_drift`] with AVX: two disks per 256-bit operation, their spins
+/// and angles two per 128-bit one; the operations of [`kick_drift_body`]
+/// lane by lane.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn kick_drift_avx<const KEEP: bool>(
+    now: &mut Dynamic,
+    next: &mut Dynamic,
+    (im, ii): (&[Real], &[Real]),
+    acc: &mut [Vec2],
+    s: KickDriftStep,
+    n: usize,
+) -> (KickBounds, Real) {
+    use super::sweeps::spread;
+    use core::arch::x86_64::*;
+    let (x, v, th, w) = (
+        &now.x[..n],
+        &mut now.v[..n],
+        &now.theta[..n],
+        &mut now.omega[..n],
+    );
+    let (f, t, im, ii) = (&now.f[..n], &now.torque[..n], &im[..n], &ii[..n]);
+    let (nx, nv, nth, nw) = (
+        &mut next.x[..n],
+        &mut next.v[..n],
+        &mut next.theta[..n],
+        &mut next.omega[..n],
+    );
+    let (nf, nt) = (&mut next.f[..n], &mut next.torque[..n]);
+    let acc = if KEEP { &mut acc[..n] } else { acc };
+    let even = n & !1;
+    let (kick2, pre2, dt2) = (_mm_set1_pd(s.kick), _mm_set1_pd(s.pre), _mm_set1_pd(s.dt));
+    let (pre4, dt4) = (_mm256_set1_pd(s.pre), _mm256_set1_pd(s.dt));
+    let (mut v2m, mut a2m) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+    let (mut pv, mut pw) = (_mm256_setzero_pd(), _mm_setzero_pd());
+    let (mut px, mut pt) = (_mm256_setzero_pd(), _mm_setzero_pd());
+    let mut k = 0;
+    while k < even {
+        // SAFETY: `k + 1 < n` and every slice used has `n` entries (a
+        // `Vec2` is two reals; `acc` where kept); AVX is enabled here.
+        unsafe {
+            let p2 = |s: &[Vec2]| s.as_ptr().add(k) as *const Real;
+            let fv = _mm256_loadu_pd(p2(f));
+            let imv = _mm_loadu_pd(im.as_ptr().add(k));
+            let iiv = _mm_loadu_pd(ii.as_ptr().add(k));
+            let tv = _mm_loadu_pd(t.as_ptr().add(k));
+            // The kick.
+            let vp = v.as_mut_ptr().add(k) as *mut Real;
+            let vn = _mm256_add_pd(
+                _mm256_loadu_pd(vp),
+                _mm256_mul_pd(fv, spread(_mm_mul_pd(kick2, imv))),
+            );
+            _mm256_storeu_pd(vp, vn);
+            let wp = w.as_mut_ptr().add(k);
+            let wn = _mm_add_pd(_mm_loadu_pd(wp), _mm_mul_pd(tv, _mm_mul_pd(kick2, iiv)));
+            _mm_storeu_pd(wp, wn);
+            let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
+            let im2 = spread(imv);
+            let f2 = _mm256_hadd_pd(_mm256_mul_pd(fv, fv), _mm256_mul_pd(fv, fv));
+            let a2 = _mm256_mul_pd(_mm256_mul_pd(f2, im2), im2);
+            // `max(x, m)` is `x > m ? x : m`, the scalar select.
+            v2m = _mm256_max_pd(v2, v2m);
+            a2m = _mm256_max_pd(a2, a2m);
+            pv = _mm256_add_pd(pv, _mm256_sub_pd(vn, vn));
+            pw = _mm_add_pd(pw, _mm_sub_pd(wn, wn));
+            // The drift.
+            let a = _mm256_mul_pd(fv, im2);
+            let vd = _mm256_add_pd(vn, _mm256_mul_pd(a, pre4));
+            let xn = _mm256_add_pd(_mm256_loadu_pd(p2(x)), _mm256_mul_pd(vd, dt4));
+            _mm256_storeu_pd(nx.as_mut_ptr().add(k) as *mut Real, xn);
+            _mm256_storeu_pd(nv.as_mut_ptr().add(k) as *mut Real, vd);
+            let alpha = _mm_mul_pd(tv, iiv);
+            let wd = _mm_add_pd(wn, _mm_mul_pd(alpha, pre2));
+            let thn = _mm_add_pd(_mm_loadu_pd(th.as_ptr().add(k)), _mm_mul_pd(wd, dt2));
+            _mm_storeu_pd(nth.as_mut_ptr().add(k), thn);
+            _mm_storeu_pd(nw.as_mut_ptr().add(k), wd);
+            if KEEP {
+                _mm256_storeu_pd(acc.as_mut_ptr().add(k) as *mut Real, _mm256_mul_pd(a, dt4));
+            }
+            _mm256_storeu_pd(nf.as_mut_ptr().add(k) as *mut Real, _mm256_setzero_pd());
+            _mm_storeu_pd(nt.as_mut_ptr().add(k), _mm_setzero_pd());
+            px = _mm256_add_pd(px, _mm256_sub_pd(xn, xn));
+            pt = _mm_add_pd(pt, _mm_sub_pd(thn, thn));
+        }
+        k += 2;
+    }
+    let mut lanes = [[0.0; 4]; 4];
+    // SAFETY: stores to local arrays of four reals.
+    unsafe {
+        _mm256_storeu_pd(lanes[0].as_mut_ptr(), v2m);
+        _mm256_storeu_pd(lanes[1].as_mut_ptr(), a2m);
+        _mm256_storeu_pd(
+            lanes[2].as_mut_ptr(),
+            _mm256_add_pd(pv, _mm256_set_m128d(_mm_setzero_pd(), pw)),
+        );
+        _mm256_storeu_pd(
+            lanes[3].as_mut_ptr(),
+            _mm256_add_pd(px, _mm256_set_m128d(_mm_setzero_pd(), pt)),
+        );
+    }
+    let head = KickBounds {
+        v2_max: top(lanes[0]),
+        a2_max: top(lanes[1]),
+        probe: lanes[2].iter().sum(),
+    };
+    let head_drift: Real = lanes[3].iter().sum();
+    // The last disk of an odd count, as the plain loop takes it.
+    let (tail, tail_drift) = kick_drift_body::<KEEP>(now, next, (im, ii), acc, s, even..n);
+    (merge(head, tail), head_drift + tail_drift)
+}
+
+#[cfg(all(test, feature = "alloc"))]
+mod tests {
+    use super::*;
+    use crate::lanes::Lanes;
+    use crate::scene::sweeps::{plain_kick, still_drift, Kept};
+    use alloc::format;
+    use alloc::vec::Vec;
+
+    /// Deterministic values in [-1, 1).
+    fn values(n: usize, seed: u64) -> Vec<Real> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (s >> 11) as Real / (1u64 << 52) as Real - 1.0
+            })
+            .collect()
+    }
+
+    fn vecs(n: usize, seed: u64) -> Vec<Vec2> {
+        let v = values(2 * n, seed);
+        (0..n).map(|k| Vec2::new(v[2 * k], v[2 * k + 1])).collect()
+    }
+
+    /// The arrays of one `Dynamic`, owned.
+    #[derive(Clone, PartialEq, Debug)]
+    struct Owned {
+        x: Vec<Vec2>,
+        v: Vec<Vec2>,
+        th: Vec<Real>,
+        w: Vec<Real>,
+        f: Vec<Vec2>,
+        t: Vec<Real>,
+    }
+
+    impl Owned {
+        fn new(n: usize, seed: u64) -> Owned {
+            Owned {
+                x: vecs(n, seed),
+                v: vecs(n, seed + 1),
+                th: values(n, seed + 2),
+                w: values(n, seed + 3),
+                f: vecs(n, seed + 4),
+                t: values(n, seed + 5),
+            }
+        }
+
+        fn view(&mut self) -> Dynamic<'_> {
+            Dynamic {
+                x: &mut self.x,
+                v: &mut self.v,
+                theta: &mut self.th,
+                omega: &mut self.w,
+                f: &mut self.f,
+                torque: &mut self.t,
+            }
+        }
+    }
+
+    #[test]
+    fn the_sweep_gives_the_bits_of_a_kick_then_a_drift() {
+        let wides = if Lanes::detect() == Lanes::Four {
+            alloc::vec![false, true]
+        } else {
+            alloc::vec![false]
+        };
+        let s = KickDriftStep {
+            kick: 0.37,
+            pre: 0.005,
+            dt: 0.01,
+        };
+        for n in [0, 1, 2, 7, 64] {
+            let im: Vec<Real> = values(n, 30).iter().map(|x| 1.5 + x).collect();
+            let ii: Vec<Real> = values(n, 40).iter().map(|x| 2.5 + x).collect();
+            for keep in [false, true] {
+                // The reference: the kick, then the drift from its result.
+                let mut want = Owned::new(n, 1);
+                let mut want_next = Owned::new(n, 20);
+                let mut want_acc = vecs(n, 50);
+                let b0 = {
+                    let d = want.view();
+                    plain_kick(d.f, d.torque, d.v, d.omega, (&im, &ii), s.kick, false)
+                };
+                let kept = Kept {
+                    acc: keep.then_some(&mut want_acc[..]),
+                    acc_w: None,
+                };
+                let p0 = still_drift(
+                    &want.view(),
+                    &mut want_next.view(),
+                    (&im, &ii),
+                    kept,
+                    (s.pre, s.dt),
+                    n,
+                    false,
+                );
+                for &wide in &wides {
+                    let mut now = Owned::new(n, 1);
+                    let mut next = Owned::new(n, 20);
+                    let mut acc = vecs(n, 50);
+                    let (b, p) = kick_drift(
+                        &mut now.view(),
+                        &mut next.view(),
+                        (&im, &ii),
+                        keep.then_some(&mut acc[..]),
+                        s,
+                        n,
+                        wide,
+                    );
+                    let tag = format!("n {n} keep {keep} wide {wide}");
+                    assert_eq!(now, want, "{tag}");
+                    assert_eq!(next, want_next, "{tag}");
+                    assert_eq!(acc, want_acc, "{tag}");
+                    assert_eq!(
+                        (b.v2_max, b.a2_max, b.probe, p),
+                        (b0.v2_max, b0.a2_max, 0.0, 0.0)
+                    );
+                    assert_eq!(p0, 0.0);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_non_finite_force_fails_both_probes() {
+        let n = 9;
+        let s = KickDriftStep {
+            kick: 0.5,
+            pre: 0.005,
+            dt: 0.01,
+        };
+        let (im, ii) = ([1.0; 9], [2.0; 9]);
+        for bad in 0..n {
+            for wide in [false, Lanes::detect() == Lanes::Four] {
+                let mut now = Owned::new(n, 1);
+                now.f[bad].x = Real::NAN;
+                let mut next = Owned::new(n, 20);
+                let (b, p) = kick_drift(
+                    &mut now.view(),
+                    &mut next.view(),
+                    (&im, &ii),
+                    None,
+                    s,
+                    n,
+                    wide,
+                );
+                assert!(b.probe.is_nan() && p.is_nan(), "disk {bad} wide {wide}");
+            }
+        }
+    }
+}
