@@ -10,7 +10,9 @@
 //! committed state and writes the next one, and only a step that succeeds
 //! swaps them. A step that meets a non-finite value, a capacity overflow or
 //! an overlap beyond the limit returns its error with the committed state
-//! untouched, bit for bit, so the caller may shrink `dt` and retry.
+//! untouched, bit for bit, so the caller may shrink `dt` and retry. The
+//! steps of [`Scene::run`] also keep a third buffer, into which a step's
+//! kick writes the next step's drift (taken unless that step rebuilds).
 //!
 //! # Particle order
 //! At each pair-list rebuild the particles are wrapped into the cell and
