@@ -8,7 +8,7 @@
 //! one [`super::sweeps::plain_kick`] and [`super::sweeps::still_drift`]
 //! make, in the same order per disk, so the results are the same bits.
 
-use super::sweeps::{finite_probe, merge, select_max, top, KickBounds};
+use super::sweeps::{finite_probe, select_max, top, KickBounds};
 use super::Dynamic;
 use crate::geom::{Real, Vec2};
 
@@ -148,7 +148,7 @@ unsafe fn kick_drift_avx<const KEEP: bool>(
     s: KickDriftStep,
     n: usize,
 ) -> (KickBounds, Real) {
-    use super::sweeps::spread;
+    use super::sweeps::{merge, spread};
     use core::arch::x86_64::*;
     let (x, v, th, w) = (
         &now.x[..n],

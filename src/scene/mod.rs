@@ -10,9 +10,10 @@
 //! committed state and writes the next one, and only a step that succeeds
 //! swaps them. A step that meets a non-finite value, a capacity overflow or
 //! an overlap beyond the limit returns its error with the committed state
-//! untouched, bit for bit, so the caller may shrink `dt` and retry. The
-//! steps of [`Scene::run`] also keep a third buffer, into which a step's
-//! kick writes the next step's drift (taken unless that step rebuilds).
+//! untouched, bit for bit, so the caller may shrink `dt` and retry. Inside
+//! [`Scene::run`] a third buffer holds the next step's drift, which a
+//! step's plain kick in a still cell writes ahead and the next step takes
+//! unless it rebuilds.
 //!
 //! # Particle order
 //! At each pair-list rebuild the particles are wrapped into the cell and

@@ -147,7 +147,14 @@ impl<'a> Scene<'a> {
     /// ([`super::kick_drift`]) and returns that drift's finiteness probe.
     /// Given such a probe as `ahead`, the step takes that drift where its
     /// own would be the same sweep (no rebuild, a still cell) instead of
-    /// drifting; either way the results are the same bits.
+    /// drifting; either way the results are the same bits. The caller hands
+    /// a probe only to the very next call, with the same `dt` and nothing
+    /// changed in between (as [`Scene::run`] does).
+    ///
+    /// The scratch accelerations (`acc`) are then the next step's already:
+    /// a run that fails before its drift leaves them so, where the same
+    /// steps one by one leave the last good step's. Every step writes them
+    /// before it reads them.
     fn transact(
         &mut self,
         dt: Real,
@@ -963,7 +970,59 @@ mod tests {
             assert_eq!(a.positions(), b.positions(), "{lanes:?} {zeta}");
             assert_eq!(a.velocities(), b.velocities());
             assert_eq!(a.spins(), b.spins());
+            assert_eq!(a.angles(), b.angles());
             assert_eq!(a.forces(), b.forces());
+        }
+    }
+
+    /// A run in a still cell that fails in the force loop of a step handed
+    /// a drift written ahead stops with the state of the last good step,
+    /// as the same steps one by one do, for overlap limits a little above
+    /// the largest overlap at the start (so it fails at different steps:
+    /// 73, 89 and 108, each of which takes the drift written ahead).
+    #[test]
+    fn a_run_that_fails_after_a_drift_written_ahead_keeps_the_last_good_state() {
+        use crate::lanes::Lanes;
+        for lanes in [Lanes::baseline(), Lanes::detect()] {
+            for extra in [0.01, 0.02, 0.03] {
+                let make = || {
+                    let mut sc = gas(Mat2::zeros());
+                    sc.set_lanes(lanes).unwrap();
+                    let mut p = *sc.params();
+                    p.skin = 0.2;
+                    sc.set_params(p).unwrap();
+                    let r = sc.compute_forces().unwrap().max_overlap_ratio;
+                    p.max_overlap_fraction = r + extra;
+                    sc.set_params(p).unwrap();
+                    sc.compute_forces().unwrap();
+                    sc
+                };
+                let (mut a, mut b) = (make(), make());
+                let dt = 0.2 * a.critical_time_step();
+                let mut ahead = None;
+                let mut failed = None;
+                for k in 0..2000 {
+                    match a.transact(dt, false, true, ahead) {
+                        Ok((_, next)) => ahead = next,
+                        Err(e) => {
+                            failed = Some((k, e, ahead.is_some()));
+                            break;
+                        }
+                    }
+                }
+                let (k, e, had_ahead) = failed.expect("the run fails");
+                assert!(had_ahead, "the failing step was handed a drift");
+                for _ in 0..k {
+                    b.step(dt).unwrap();
+                }
+                assert_eq!(b.step(dt), Err(e));
+                assert_eq!(a.positions(), b.positions(), "{lanes:?} {extra}");
+                assert_eq!(a.velocities(), b.velocities());
+                assert_eq!(a.spins(), b.spins());
+                assert_eq!(a.angles(), b.angles());
+                assert_eq!(a.forces(), b.forces());
+                assert_eq!(a.time(), b.time());
+            }
         }
     }
 }
