@@ -50,8 +50,63 @@ pub(crate) fn kick_drift(
     }
     let _ = wide;
     match acc {
-        Some(a) => kick_drift_body::<true>(now, next, (im, ii), a, s, 0..n),
-        None => kick_drift_body::<false>(now, next, (im, ii), &mut [], s, 0..n),
+        Some(a) => {
+            kick_drift_body::<true>(&mut Arrays::cut::<true>(now, next, (im, ii), a, n), s, 0..n)
+        }
+        None => kick_drift_body::<false>(
+            &mut Arrays::cut::<false>(now, next, (im, ii), &mut [], n),
+            s,
+            0..n,
+        ),
+    }
+}
+
+/// The arrays of the sweep, each cut to the disk count (`acc` only where
+/// kept).
+struct Arrays<'a> {
+    x: &'a [Vec2],
+    v: &'a mut [Vec2],
+    th: &'a [Real],
+    w: &'a mut [Real],
+    f: &'a [Vec2],
+    t: &'a [Real],
+    im: &'a [Real],
+    ii: &'a [Real],
+    nx: &'a mut [Vec2],
+    nv: &'a mut [Vec2],
+    nth: &'a mut [Real],
+    nw: &'a mut [Real],
+    nf: &'a mut [Vec2],
+    nt: &'a mut [Real],
+    acc: &'a mut [Vec2],
+}
+
+impl<'a> Arrays<'a> {
+    #[inline(always)]
+    fn cut<const KEEP: bool>(
+        now: &'a mut Dynamic,
+        next: &'a mut Dynamic,
+        (im, ii): (&'a [Real], &'a [Real]),
+        acc: &'a mut [Vec2],
+        n: usize,
+    ) -> Self {
+        Arrays {
+            x: &now.x[..n],
+            v: &mut now.v[..n],
+            th: &now.theta[..n],
+            w: &mut now.omega[..n],
+            f: &now.f[..n],
+            t: &now.torque[..n],
+            im: &im[..n],
+            ii: &ii[..n],
+            nx: &mut next.x[..n],
+            nv: &mut next.v[..n],
+            nth: &mut next.theta[..n],
+            nw: &mut next.omega[..n],
+            nf: &mut next.f[..n],
+            nt: &mut next.torque[..n],
+            acc: if KEEP { &mut acc[..n] } else { acc },
+        }
     }
 }
 
@@ -59,29 +114,28 @@ pub(crate) fn kick_drift(
 /// read only with `KEEP`.
 #[inline(always)]
 fn kick_drift_body<const KEEP: bool>(
-    now: &mut Dynamic,
-    next: &mut Dynamic,
-    (im, ii): (&[Real], &[Real]),
-    acc: &mut [Vec2],
+    a: &mut Arrays,
     s: KickDriftStep,
     range: core::ops::Range<usize>,
 ) -> (KickBounds, Real) {
     let n = range.end;
-    let (x, v, th, w) = (
-        &now.x[..n],
-        &mut now.v[..n],
-        &now.theta[..n],
-        &mut now.omega[..n],
-    );
-    let (f, t, im, ii) = (&now.f[..n], &now.torque[..n], &im[..n], &ii[..n]);
-    let (nx, nv, nth, nw) = (
-        &mut next.x[..n],
-        &mut next.v[..n],
-        &mut next.theta[..n],
-        &mut next.omega[..n],
-    );
-    let (nf, nt) = (&mut next.f[..n], &mut next.torque[..n]);
-    let acc = if KEEP { &mut acc[..n] } else { acc };
+    let Arrays {
+        x,
+        v,
+        th,
+        w,
+        f,
+        t,
+        im,
+        ii,
+        nx,
+        nv,
+        nth,
+        nw,
+        nf,
+        nt,
+        acc,
+    } = a;
     let (mut v2m, mut a2m) = ([0.0; 2], [0.0; 2]);
     let (mut probe, mut drift) = ([0.0; 2], [0.0; 2]);
     macro_rules! one {
@@ -148,23 +202,10 @@ unsafe fn kick_drift_avx<const KEEP: bool>(
     s: KickDriftStep,
     n: usize,
 ) -> (KickBounds, Real) {
-    use super::sweeps::{merge, spread};
+    use super::sweeps::{lane_bounds, merge, probe_sum, spread};
     use core::arch::x86_64::*;
-    let (x, v, th, w) = (
-        &now.x[..n],
-        &mut now.v[..n],
-        &now.theta[..n],
-        &mut now.omega[..n],
-    );
-    let (f, t, im, ii) = (&now.f[..n], &now.torque[..n], &im[..n], &ii[..n]);
-    let (nx, nv, nth, nw) = (
-        &mut next.x[..n],
-        &mut next.v[..n],
-        &mut next.theta[..n],
-        &mut next.omega[..n],
-    );
-    let (nf, nt) = (&mut next.f[..n], &mut next.torque[..n]);
-    let acc = if KEEP { &mut acc[..n] } else { acc };
+    let mut arrays = Arrays::cut::<KEEP>(now, next, (im, ii), acc, n);
+    let d = &mut arrays;
     let even = n & !1;
     let (kick2, pre2, dt2) = (_mm_set1_pd(s.kick), _mm_set1_pd(s.pre), _mm_set1_pd(s.dt));
     let (pre4, dt4) = (_mm256_set1_pd(s.pre), _mm256_set1_pd(s.dt));
@@ -177,18 +218,18 @@ unsafe fn kick_drift_avx<const KEEP: bool>(
         // `Vec2` is two reals; `acc` where kept); AVX is enabled here.
         unsafe {
             let p2 = |s: &[Vec2]| s.as_ptr().add(k) as *const Real;
-            let fv = _mm256_loadu_pd(p2(f));
-            let imv = _mm_loadu_pd(im.as_ptr().add(k));
-            let iiv = _mm_loadu_pd(ii.as_ptr().add(k));
-            let tv = _mm_loadu_pd(t.as_ptr().add(k));
+            let fv = _mm256_loadu_pd(p2(d.f));
+            let imv = _mm_loadu_pd(d.im.as_ptr().add(k));
+            let iiv = _mm_loadu_pd(d.ii.as_ptr().add(k));
+            let tv = _mm_loadu_pd(d.t.as_ptr().add(k));
             // The kick.
-            let vp = v.as_mut_ptr().add(k) as *mut Real;
+            let vp = d.v.as_mut_ptr().add(k) as *mut Real;
             let vn = _mm256_add_pd(
                 _mm256_loadu_pd(vp),
                 _mm256_mul_pd(fv, spread(_mm_mul_pd(kick2, imv))),
             );
             _mm256_storeu_pd(vp, vn);
-            let wp = w.as_mut_ptr().add(k);
+            let wp = d.w.as_mut_ptr().add(k);
             let wn = _mm_add_pd(_mm_loadu_pd(wp), _mm_mul_pd(tv, _mm_mul_pd(kick2, iiv)));
             _mm_storeu_pd(wp, wn);
             let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
@@ -203,46 +244,31 @@ unsafe fn kick_drift_avx<const KEEP: bool>(
             // The drift.
             let a = _mm256_mul_pd(fv, im2);
             let vd = _mm256_add_pd(vn, _mm256_mul_pd(a, pre4));
-            let xn = _mm256_add_pd(_mm256_loadu_pd(p2(x)), _mm256_mul_pd(vd, dt4));
-            _mm256_storeu_pd(nx.as_mut_ptr().add(k) as *mut Real, xn);
-            _mm256_storeu_pd(nv.as_mut_ptr().add(k) as *mut Real, vd);
+            let xn = _mm256_add_pd(_mm256_loadu_pd(p2(d.x)), _mm256_mul_pd(vd, dt4));
+            _mm256_storeu_pd(d.nx.as_mut_ptr().add(k) as *mut Real, xn);
+            _mm256_storeu_pd(d.nv.as_mut_ptr().add(k) as *mut Real, vd);
             let alpha = _mm_mul_pd(tv, iiv);
             let wd = _mm_add_pd(wn, _mm_mul_pd(alpha, pre2));
-            let thn = _mm_add_pd(_mm_loadu_pd(th.as_ptr().add(k)), _mm_mul_pd(wd, dt2));
-            _mm_storeu_pd(nth.as_mut_ptr().add(k), thn);
-            _mm_storeu_pd(nw.as_mut_ptr().add(k), wd);
+            let thn = _mm_add_pd(_mm_loadu_pd(d.th.as_ptr().add(k)), _mm_mul_pd(wd, dt2));
+            _mm_storeu_pd(d.nth.as_mut_ptr().add(k), thn);
+            _mm_storeu_pd(d.nw.as_mut_ptr().add(k), wd);
             if KEEP {
-                _mm256_storeu_pd(acc.as_mut_ptr().add(k) as *mut Real, _mm256_mul_pd(a, dt4));
+                _mm256_storeu_pd(
+                    d.acc.as_mut_ptr().add(k) as *mut Real,
+                    _mm256_mul_pd(a, dt4),
+                );
             }
-            _mm256_storeu_pd(nf.as_mut_ptr().add(k) as *mut Real, _mm256_setzero_pd());
-            _mm_storeu_pd(nt.as_mut_ptr().add(k), _mm_setzero_pd());
+            _mm256_storeu_pd(d.nf.as_mut_ptr().add(k) as *mut Real, _mm256_setzero_pd());
+            _mm_storeu_pd(d.nt.as_mut_ptr().add(k), _mm_setzero_pd());
             px = _mm256_add_pd(px, _mm256_sub_pd(xn, xn));
             pt = _mm_add_pd(pt, _mm_sub_pd(thn, thn));
         }
         k += 2;
     }
-    let mut lanes = [[0.0; 4]; 4];
-    // SAFETY: stores to local arrays of four reals.
-    unsafe {
-        _mm256_storeu_pd(lanes[0].as_mut_ptr(), v2m);
-        _mm256_storeu_pd(lanes[1].as_mut_ptr(), a2m);
-        _mm256_storeu_pd(
-            lanes[2].as_mut_ptr(),
-            _mm256_add_pd(pv, _mm256_set_m128d(_mm_setzero_pd(), pw)),
-        );
-        _mm256_storeu_pd(
-            lanes[3].as_mut_ptr(),
-            _mm256_add_pd(px, _mm256_set_m128d(_mm_setzero_pd(), pt)),
-        );
-    }
-    let head = KickBounds {
-        v2_max: top(lanes[0]),
-        a2_max: top(lanes[1]),
-        probe: lanes[2].iter().sum(),
-    };
-    let head_drift: Real = lanes[3].iter().sum();
+    // SAFETY: AVX is enabled here.
+    let (head, head_drift) = unsafe { (lane_bounds(v2m, a2m, pv, pw), probe_sum(px, pt)) };
     // The last disk of an odd count, as the plain loop takes it.
-    let (tail, tail_drift) = kick_drift_body::<KEEP>(now, next, (im, ii), acc, s, even..n);
+    let (tail, tail_drift) = kick_drift_body::<KEEP>(&mut arrays, s, even..n);
     (merge(head, tail), head_drift + tail_drift)
 }
 
@@ -250,27 +276,10 @@ unsafe fn kick_drift_avx<const KEEP: bool>(
 mod tests {
     use super::*;
     use crate::lanes::Lanes;
+    use crate::scene::sweeps::tests::{values, vecs};
     use crate::scene::sweeps::{plain_kick, still_drift, Kept};
     use alloc::format;
     use alloc::vec::Vec;
-
-    /// Deterministic values in [-1, 1).
-    fn values(n: usize, seed: u64) -> Vec<Real> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (s >> 11) as Real / (1u64 << 52) as Real - 1.0
-            })
-            .collect()
-    }
-
-    fn vecs(n: usize, seed: u64) -> Vec<Vec2> {
-        let v = values(2 * n, seed);
-        (0..n).map(|k| Vec2::new(v[2 * k], v[2 * k + 1])).collect()
-    }
 
     /// The arrays of one `Dynamic`, owned.
     #[derive(Clone, PartialEq, Debug)]

@@ -83,6 +83,63 @@ pub(crate) unsafe fn spread(a: core::arch::x86_64::__m128d) -> core::arch::x86_6
     _mm256_set_m128d(_mm_unpackhi_pd(a, a), _mm_unpacklo_pd(a, a))
 }
 
+/// The four lanes of `a`.
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+unsafe fn lanes4(a: core::arch::x86_64::__m256d) -> [Real; 4] {
+    let mut l = [0.0; 4];
+    // SAFETY: a store to a local array of four reals; AVX is enabled.
+    unsafe { core::arch::x86_64::_mm256_storeu_pd(l.as_mut_ptr(), a) };
+    l
+}
+
+/// A finiteness probe kept in a four-lane and a two-lane accumulator (the
+/// disks' vectors and their scalars), summed.
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+pub(crate) unsafe fn probe_sum(
+    p4: core::arch::x86_64::__m256d,
+    p2: core::arch::x86_64::__m128d,
+) -> Real {
+    use core::arch::x86_64::{_mm256_add_pd, _mm256_set_m128d, _mm_setzero_pd};
+    // SAFETY: AVX is enabled here, as in the caller.
+    unsafe { lanes4(_mm256_add_pd(p4, _mm256_set_m128d(_mm_setzero_pd(), p2))) }
+        .iter()
+        .sum()
+}
+
+/// A kick's bounds from its lane accumulators: the running maxima of
+/// `|v|^2` and `|f / m|^2`, and the probe's two accumulators.
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+pub(crate) unsafe fn lane_bounds(
+    v2m: core::arch::x86_64::__m256d,
+    a2m: core::arch::x86_64::__m256d,
+    pv: core::arch::x86_64::__m256d,
+    pw: core::arch::x86_64::__m128d,
+) -> KickBounds {
+    // SAFETY: AVX is enabled here, as in the caller.
+    unsafe {
+        KickBounds {
+            v2_max: top(lanes4(v2m)),
+            a2_max: top(lanes4(a2m)),
+            probe: probe_sum(pv, pw),
+        }
+    }
+}
+
 /// Two sets of kick bounds as one (maxima as selects, probes summed).
 pub(crate) fn merge(a: KickBounds, b: KickBounds) -> KickBounds {
     KickBounds {
@@ -146,21 +203,8 @@ unsafe fn plain_kick_avx(
         }
         k += 2;
     }
-    let mut lanes = [[0.0; 4]; 3];
-    // SAFETY: stores to local arrays of four reals.
-    unsafe {
-        _mm256_storeu_pd(lanes[0].as_mut_ptr(), v2m);
-        _mm256_storeu_pd(lanes[1].as_mut_ptr(), a2m);
-        _mm256_storeu_pd(
-            lanes[2].as_mut_ptr(),
-            _mm256_add_pd(pv, _mm256_set_m128d(_mm_setzero_pd(), pw)),
-        );
-    }
-    let head = KickBounds {
-        v2_max: top(lanes[0]),
-        a2_max: top(lanes[1]),
-        probe: lanes[2].iter().sum(),
-    };
+    // SAFETY: AVX is enabled here.
+    let head = unsafe { lane_bounds(v2m, a2m, pv, pw) };
     let tail = plain_kick_body(
         &f[even..],
         &t[even..],
@@ -339,15 +383,8 @@ unsafe fn still_drift_four<const KEEP: bool, const KEEP_W: bool>(
         }
         k += 2;
     }
-    let mut lanes = [0.0; 4];
-    // SAFETY: a store to a local array of four reals.
-    unsafe {
-        _mm256_storeu_pd(
-            lanes.as_mut_ptr(),
-            _mm256_add_pd(px, _mm256_set_m128d(_mm_setzero_pd(), pt)),
-        )
-    };
-    let mut probe: Real = lanes.iter().sum();
+    // SAFETY: AVX is enabled here.
+    let mut probe = unsafe { probe_sum(px, pt) };
     // The last disk of an odd count, as the one-disk loop takes it.
     for k in even..n {
         probe += d.one::<KEEP, KEEP_W>(k, pre, dt);
@@ -490,13 +527,13 @@ fn still_drift_body<const KEEP: bool, const KEEP_W: bool>(
 }
 
 #[cfg(all(test, feature = "alloc"))]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::lanes::Lanes;
     use alloc::vec::Vec;
 
     /// Deterministic values in [-1, 1).
-    fn values(n: usize, seed: u64) -> Vec<Real> {
+    pub(crate) fn values(n: usize, seed: u64) -> Vec<Real> {
         let mut s = seed;
         (0..n)
             .map(|_| {
@@ -508,7 +545,8 @@ mod tests {
             .collect()
     }
 
-    fn vecs(n: usize, seed: u64) -> Vec<Vec2> {
+    /// Deterministic vectors with components in [-1, 1).
+    pub(crate) fn vecs(n: usize, seed: u64) -> Vec<Vec2> {
         let v = values(2 * n, seed);
         (0..n).map(|k| Vec2::new(v[2 * k], v[2 * k + 1])).collect()
     }
