@@ -9,6 +9,14 @@
 //! make, in the same order per disk, so the results are the same bits.
 
 use super::sweeps::{finite_probe, select_max, top, KickBounds};
+
+/// Scenes of at most this many disks (capacity) keep the buffer and write
+/// drifts ahead. In larger ones the third buffer, last touched two steps
+/// before, has left the cache by the time the sweep writes it, and the
+/// sweep is slower than a kick and a drift apart: measured 3-6 % faster at
+/// 4 000 and 16 000 disks, 2-4 % slower at 32 000 and 64 000
+/// (docs/PERFORMANCE.md, eighth round).
+pub(crate) const MAX_DISKS: usize = 24_000;
 use super::Dynamic;
 use crate::geom::{Real, Vec2};
 

@@ -13,7 +13,8 @@
 //! untouched, bit for bit, so the caller may shrink `dt` and retry. Inside
 //! [`Scene::run`] a third buffer holds the next step's drift, which a
 //! step's plain kick in a still cell writes ahead and the next step takes
-//! unless it rebuilds.
+//! unless it rebuilds (in scenes of up to 24 000 disks, where that is
+//! faster).
 //!
 //! # Particle order
 //! At each pair-list rebuild the particles are wrapped into the cell and
@@ -109,7 +110,8 @@ struct Storage<'a> {
     cur: Dynamic<'a>,
     nxt: Dynamic<'a>,
     /// The next step's drift, written ahead by the steps of a run
-    /// ([`kick_drift`]); free otherwise.
+    /// ([`kick_drift`]); free otherwise. Empty above
+    /// [`kick_drift::MAX_DISKS`] disks.
     ahead: Dynamic<'a>,
     stat: Static<'a>,
     stat_nxt: Static<'a>,
@@ -163,7 +165,7 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
     Ok(Storage {
         cur: dynamic(a, n)?,
         nxt: dynamic(a, n)?,
-        ahead: dynamic(a, n)?,
+        ahead: dynamic(a, if n <= kick_drift::MAX_DISKS { n } else { 0 })?,
         stat: statics(a, n)?,
         stat_nxt: statics(a, n)?,
         list: PairList {

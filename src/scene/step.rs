@@ -528,8 +528,11 @@ impl<'a> Scene<'a> {
                 (false, false, true) => kick!(false, false, false, true),
                 // The next step's drift too, where it is the still sweep
                 // and keeps no angular accelerations (which a kick without
-                // damping or old accelerations never needs).
-                (false, false, false) if write_ahead && still && !keep_acc_w => {
+                // damping or old accelerations never needs), in a scene
+                // that keeps the buffer.
+                (false, false, false)
+                    if write_ahead && still && !keep_acc_w && s.ahead.x.len() >= n =>
+                {
                     let (b, probe) = super::kick_drift::kick_drift(
                         dst,
                         &mut s.ahead,
