@@ -325,44 +325,38 @@ fn bad_input_to_the_force_kernel_writes_nothing() {
     untouched(s, o, Status::NonFiniteInput);
     let (s, o) = run(&x, &[1.0, 0.0, 1.0], &good, law(), frame, 2, 6);
     untouched(s, o, Status::NonPositiveValue);
-    let (s, o) = run(
-        &x,
-        &r,
-        &good,
-        dem2d_contact_law { kind: 9, ..law() },
-        frame,
-        2,
-        6,
-    );
-    untouched(s, o, Status::InvalidArgument);
-    let (s, o) = run(
-        &x,
-        &r,
-        &good,
-        dem2d_contact_law {
-            kn: f64::INFINITY,
-            ..law()
-        },
-        frame,
-        2,
-        6,
-    );
-    untouched(s, o, Status::NonFiniteInput);
-    let (s, o) = run(
-        &x,
-        &r,
-        &good,
-        law(),
-        dem2d_frame { dt: -1.0, ..frame },
-        2,
-        6,
-    );
-    untouched(s, o, Status::InvalidArgument);
-    // Disks 0 and 1 overlap by 0.1 of a radius: a limit of 0.05 refuses.
-    let f2 = dem2d_frame {
-        max_overlap_fraction: 0.05,
-        ..frame
-    };
-    let (s, o) = run(&x, &r, &good, law(), f2, 2, 6);
-    untouched(s, o, Status::OverlapTooLarge);
+    // Bad laws and frames, each with its code. Disks 0 and 1 overlap by 0.1
+    // of a radius: a limit of 0.05 refuses.
+    let cases = [
+        (
+            dem2d_contact_law { kind: 9, ..law() },
+            frame,
+            Status::InvalidArgument,
+        ),
+        (
+            dem2d_contact_law {
+                kn: f64::INFINITY,
+                ..law()
+            },
+            frame,
+            Status::NonFiniteInput,
+        ),
+        (
+            law(),
+            dem2d_frame { dt: -1.0, ..frame },
+            Status::InvalidArgument,
+        ),
+        (
+            law(),
+            dem2d_frame {
+                max_overlap_fraction: 0.05,
+                ..frame
+            },
+            Status::OverlapTooLarge,
+        ),
+    ];
+    for (l, f, want) in cases {
+        let (s, o) = run(&x, &r, &good, l, f, 2, 6);
+        untouched(s, o, want);
+    }
 }

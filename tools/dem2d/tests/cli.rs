@@ -19,6 +19,21 @@ fn dem2d() -> Command {
     Command::new(env!("CARGO_BIN_EXE_dem2d"))
 }
 
+/// `dem2d run SCENE --quiet --out OUT` followed by `extra`, run to its end.
+fn run_scene(scene: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    dem2d()
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("dem2d-cli-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -45,17 +60,7 @@ fn a_tiny_scene_runs_end_to_end_and_its_outputs_parse() {
     let scene = dir.join("tiny.toml");
     std::fs::write(&scene, TINY).unwrap();
     let out = dir.join("out");
-    let st = dem2d()
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .status()
-        .unwrap();
-    assert!(st.success());
+    assert!(run_scene(&scene, &out, &[]).status.success());
     let (head, rows) = csv(&out.join("series.csv"));
     assert_eq!(head[0], "increment");
     // Row 0 is the starting state, then one row per increment.
@@ -177,16 +182,7 @@ fn a_tiny_scene_runs_end_to_end_and_its_outputs_parse() {
     }
 
     // An existing output folder is not written over without --force.
-    let again = dem2d()
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let again = run_scene(&scene, &out, &[]);
     assert!(!again.status.success());
     assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
     let _ = std::fs::remove_dir_all(&dir);
@@ -196,16 +192,7 @@ fn refused(text: &str) -> String {
     let dir = tmp(&format!("bad{}", text.len()));
     let scene = dir.join("bad.toml");
     std::fs::write(&scene, text).unwrap();
-    let o = dem2d()
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            dir.join("o").to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let o = run_scene(&scene, &dir.join("o"), &[]);
     assert!(!o.status.success());
     assert!(
         !dir.join("o").exists(),
@@ -243,16 +230,7 @@ fn the_default_scene_prints_and_parses_back() {
     let out = dir.join("full");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("x"), "x").unwrap();
-    let r = dem2d()
-        .args([
-            "run",
-            f.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let r = run_scene(&f, &out, &[]);
     assert!(String::from_utf8_lossy(&r.stderr).contains("exists and is not empty"));
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -265,35 +243,13 @@ fn a_resumed_run_matches_an_uninterrupted_one_bit_for_bit() {
     let whole = dir.join("whole");
     let part = dir.join("part");
     let run = |args: &[&str]| dem2d().args(args).output().unwrap();
-    let sc = scene.to_str().unwrap();
-    assert!(
-        run(&["run", sc, "--quiet", "--out", whole.to_str().unwrap()])
-            .status
-            .success()
-    );
+    assert!(run_scene(&scene, &whole, &[]).status.success());
     // A stop inside a snapshot interval is refused (the interval would be
     // lost), then a stop after it works.
-    let o = run(&[
-        "run",
-        sc,
-        "--quiet",
-        "--out",
-        part.to_str().unwrap(),
-        "--stop-after",
-        "2",
-    ]);
+    let o = run_scene(&scene, &part, &["--stop-after", "2"]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("snapshot interval is open"));
-    let o = run(&[
-        "run",
-        sc,
-        "--quiet",
-        "--force",
-        "--out",
-        part.to_str().unwrap(),
-        "--stop-after",
-        "3",
-    ]);
+    let o = run_scene(&scene, &part, &["--force", "--stop-after", "3"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(part.join("checkpoint.bin").exists());
     assert!(!part.join("series.csv").exists());
