@@ -525,6 +525,30 @@ impl<'a> Scene<'a> {
                 (true, _, false) => kick!(true, keep_acc, true, false),
                 (false, true, true) => kick!(false, kick_acc, grav, true),
                 (false, true, false) => kick!(false, kick_acc, grav, false),
+                // With AVX two disks at a time, the energies still summed
+                // disk by disk (the same bits).
+                #[cfg(target_arch = "x86_64")]
+                (false, false, true) if self.lanes == crate::lanes::Lanes::Four => {
+                    let mut ke = super::sweeps::KineticSums::default();
+                    // SAFETY: `Four` comes from `Lanes::detect` finding AVX
+                    // (directly, or through `Scene::set_lanes`, which
+                    // checks it).
+                    let b = unsafe {
+                        super::sweeps::stats_kick_avx(
+                            df,
+                            dtq,
+                            dv,
+                            dw,
+                            (ims, iis),
+                            (masses, inertias),
+                            mag2,
+                            c_new_dt,
+                            &mut ke,
+                        )
+                    };
+                    (v_max, a_max, check) = (b.v2_max, b.a2_max, b.probe);
+                    (ke_t, ke_r) = (ke.translational, ke.rotational);
+                }
                 (false, false, true) => kick!(false, false, false, true),
                 // The next step's drift too, where it is the still sweep
                 // and keeps no angular accelerations (which a kick without
@@ -919,11 +943,21 @@ mod tests {
                         .flat_map(|a| [a.x.to_bits(), a.y.to_bits()])
                         .collect()
                 };
+                let st = sc.last_stats();
                 states.push((
                     bits(sc.positions()),
                     bits(sc.velocities()),
                     bits(sc.forces()),
                     sc.spins().iter().map(|w| w.to_bits()).collect::<Vec<_>>(),
+                    // The statistics too (the widths' kicks sum the energies
+                    // alike).
+                    [
+                        st.kinetic_translational,
+                        st.kinetic_rotational,
+                        st.mean_unbalanced_force,
+                        st.mean_contact_force,
+                    ]
+                    .map(Real::to_bits),
                 ));
             }
             assert!(states.windows(2).all(|w| w[0] == w[1]));

@@ -216,6 +216,128 @@ unsafe fn plain_kick_avx(
     merge(head, tail)
 }
 
+/// `[x0, x1]` of `[x0, x0, x1, x1]`: one value per disk of a value spread
+/// over the disk's two vector components.
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+unsafe fn one_each(a: core::arch::x86_64::__m256d) -> core::arch::x86_64::__m128d {
+    use core::arch::x86_64::{_mm256_castpd256_pd128, _mm256_extractf128_pd, _mm_unpacklo_pd};
+    _mm_unpacklo_pd(_mm256_castpd256_pd128(a), _mm256_extractf128_pd::<1>(a))
+}
+
+/// The sums of a kick with statistics: the kinetic energies, added disk by
+/// disk in disk order (as the one-disk loop adds them, so the same bits).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct KineticSums {
+    pub translational: Real,
+    pub rotational: Real,
+}
+
+/// [`plain_kick`] that also writes each disk's squared force
+/// (`f.x^2 + f.y^2 + 0`) into `mag2` and adds its kinetic energies
+/// (`(m / 2) |v|^2`, `((I / 2) w) w`) to `ke` in disk order, two disks at
+/// a time in AVX. Every slice is at least as long as `v`.
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn stats_kick_avx(
+    f: &[Vec2],
+    t: &[Real],
+    v: &mut [Vec2],
+    w: &mut [Real],
+    (im, ii): (&[Real], &[Real]),
+    (mass, inertia): (&[Real], &[Real]),
+    mag2: &mut [Real],
+    c: Real,
+    ke: &mut KineticSums,
+) -> KickBounds {
+    use core::arch::x86_64::*;
+    let n = v.len();
+    let (f, t, w, im, ii) = (&f[..n], &t[..n], &mut w[..n], &im[..n], &ii[..n]);
+    let (mass, inertia, mag2) = (&mass[..n], &inertia[..n], &mut mag2[..n]);
+    let even = n & !1;
+    let (mut v2m, mut a2m) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+    let (mut pv, mut pw) = (_mm256_setzero_pd(), _mm_setzero_pd());
+    let cv = _mm_set1_pd(c);
+    let half = _mm_set1_pd(0.5);
+    let mut k = 0;
+    while k < even {
+        // SAFETY: `k + 1 < n` and every slice has `n` entries (a `Vec2` is
+        // two reals); AVX is enabled for this function.
+        unsafe {
+            let fp = f.as_ptr().add(k) as *const Real;
+            let vp = v.as_mut_ptr().add(k) as *mut Real;
+            let fv = _mm256_loadu_pd(fp);
+            let imv = _mm_loadu_pd(im.as_ptr().add(k));
+            let vn = _mm256_add_pd(
+                _mm256_loadu_pd(vp),
+                _mm256_mul_pd(fv, spread(_mm_mul_pd(cv, imv))),
+            );
+            _mm256_storeu_pd(vp, vn);
+            let wp = w.as_mut_ptr().add(k);
+            let tc = _mm_mul_pd(
+                _mm_loadu_pd(t.as_ptr().add(k)),
+                _mm_mul_pd(cv, _mm_loadu_pd(ii.as_ptr().add(k))),
+            );
+            let wn = _mm_add_pd(_mm_loadu_pd(wp), tc);
+            _mm_storeu_pd(wp, wn);
+            // [|v0|^2 |v0|^2 |v1|^2 |v1|^2], each x^2 + y^2.
+            let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
+            let im2 = spread(imv);
+            let f2 = _mm256_hadd_pd(_mm256_mul_pd(fv, fv), _mm256_mul_pd(fv, fv));
+            let a2 = _mm256_mul_pd(_mm256_mul_pd(f2, im2), im2);
+            // `max(x, m)` is `x > m ? x : m`, the scalar select.
+            v2m = _mm256_max_pd(v2, v2m);
+            a2m = _mm256_max_pd(a2, a2m);
+            pv = _mm256_add_pd(pv, _mm256_sub_pd(vn, vn));
+            pw = _mm_add_pd(pw, _mm_sub_pd(wn, wn));
+            _mm_storeu_pd(
+                mag2.as_mut_ptr().add(k),
+                _mm_add_pd(one_each(f2), _mm_setzero_pd()),
+            );
+            let et = _mm_mul_pd(
+                _mm_mul_pd(half, _mm_loadu_pd(mass.as_ptr().add(k))),
+                one_each(v2),
+            );
+            let er = _mm_mul_pd(
+                _mm_mul_pd(_mm_mul_pd(half, _mm_loadu_pd(inertia.as_ptr().add(k))), wn),
+                wn,
+            );
+            ke.translational += _mm_cvtsd_f64(et);
+            ke.translational += _mm_cvtsd_f64(_mm_unpackhi_pd(et, et));
+            ke.rotational += _mm_cvtsd_f64(er);
+            ke.rotational += _mm_cvtsd_f64(_mm_unpackhi_pd(er, er));
+        }
+        k += 2;
+    }
+    // SAFETY: AVX is enabled here.
+    let mut b = unsafe { lane_bounds(v2m, a2m, pv, pw) };
+    // The last disk of an odd count, as the one-disk loop takes it.
+    for k in even..n {
+        let fk = f[k];
+        mag2[k] = fk.x * fk.x + fk.y * fk.y + 0.0;
+        let vk = v[k] + fk * (c * im[k]);
+        let wk = w[k] + t[k] * (c * ii[k]);
+        v[k] = vk;
+        w[k] = wk;
+        let v2 = vk.x * vk.x + vk.y * vk.y;
+        ke.translational += 0.5 * mass[k] * v2;
+        ke.rotational += 0.5 * inertia[k] * wk * wk;
+        let a2 = (fk.x * fk.x + fk.y * fk.y) * im[k] * im[k];
+        b.v2_max = select_max(b.v2_max, v2);
+        b.a2_max = select_max(b.a2_max, a2);
+        b.probe += finite_probe(vk.x) + finite_probe(vk.y) + finite_probe(wk);
+    }
+    b
+}
+
 #[inline(always)]
 fn plain_kick_body(
     f: &[Vec2],
@@ -584,6 +706,59 @@ pub(crate) mod tests {
                 assert_eq!(w, w0);
                 assert_eq!((b.v2_max, b.a2_max, b.probe), (v2m, a2m, 0.0));
             }
+        }
+    }
+
+    /// The kick with statistics gives the one-disk loop's bits: velocities,
+    /// spins, squared forces, bounds and the energies summed in disk order.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_stats_kick_gives_the_one_disk_loop_bits() {
+        if Lanes::detect() != Lanes::Four {
+            return;
+        }
+        for n in [0, 1, 2, 7, 64] {
+            let (f, t) = (vecs(n, 1), values(n, 2));
+            let im: Vec<Real> = values(n, 3).iter().map(|x| 1.5 + x).collect();
+            let ii: Vec<Real> = values(n, 4).iter().map(|x| 2.5 + x).collect();
+            let mass: Vec<Real> = im.iter().map(|x| 1.0 / x).collect();
+            let inertia: Vec<Real> = ii.iter().map(|x| 1.0 / x).collect();
+            let c = 0.37;
+            let (mut v0, mut w0) = (vecs(n, 5), values(n, 6));
+            let mut mag0 = alloc::vec![0.0; n];
+            let (mut v2m, mut a2m, mut ket, mut ker) = (0.0, 0.0, 0.0, 0.0);
+            for k in 0..n {
+                mag0[k] = f[k].x * f[k].x + f[k].y * f[k].y + 0.0;
+                v0[k] += f[k] * (c * im[k]);
+                w0[k] += t[k] * (c * ii[k]);
+                let v2 = v0[k].x * v0[k].x + v0[k].y * v0[k].y;
+                ket += 0.5 * mass[k] * v2;
+                ker += 0.5 * inertia[k] * w0[k] * w0[k];
+                let a2 = (f[k].x * f[k].x + f[k].y * f[k].y) * im[k] * im[k];
+                v2m = if v2 > v2m { v2 } else { v2m };
+                a2m = if a2 > a2m { a2 } else { a2m };
+            }
+            let (mut v, mut w) = (vecs(n, 5), values(n, 6));
+            let mut mag = alloc::vec![1.0; n];
+            let mut ke = KineticSums::default();
+            // SAFETY: AVX was found above.
+            let b = unsafe {
+                stats_kick_avx(
+                    &f,
+                    &t,
+                    &mut v,
+                    &mut w,
+                    (&im, &ii),
+                    (&mass, &inertia),
+                    &mut mag,
+                    c,
+                    &mut ke,
+                )
+            };
+            assert_eq!((v, w), (v0, w0), "n {n}");
+            assert_eq!(mag, mag0);
+            assert_eq!((b.v2_max, b.a2_max, b.probe), (v2m, a2m, 0.0));
+            assert_eq!((ke.translational, ke.rotational), (ket, ker));
         }
     }
 
