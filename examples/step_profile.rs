@@ -5,7 +5,8 @@
 //! of the gas, about 2 s at 4 000 disks), in blocks of one `Scene::run` each
 //! (`DEM2D_STEP=1`: `Scene::step` one by one; `DEM2D_ZETA=z`: the timed
 //! steps with normal damping ratio `z`, e.g. 0 for the undamped law of the
-//! LAMMPS comparison; `DEM2D_LANES=1|2|4`: the pair loop's roots and
+//! LAMMPS comparison; `DEM2D_LOCAL=a`: local (PFC) damping `a`, as the
+//! protocols step; `DEM2D_LANES=1|2|4`: the pair loop's roots and
 //! normals that many at a time, `DEM2D_LANES=ab`: blocks alternately two
 //! and four at a time, which gives the same bits, so each pair of blocks
 //! does the same work and the host's drift cancels in their ratio). Prints the median (and the fastest) time per step over five
@@ -110,6 +111,14 @@ fn main() {
             ContactModel::LinearCoulomb(l) => l.damping_ratio = z,
         }
         sc.set_params(p).expect("damping ratio");
+    }
+    if let Some(a) = std::env::var("DEM2D_LOCAL")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        let mut p = *sc.params();
+        p.damping.local = a;
+        sc.set_params(p).expect("local damping");
     }
     let lanes_ab = std::env::var("DEM2D_LANES").ok();
     let width = |s: &str| match s {

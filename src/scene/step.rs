@@ -521,6 +521,48 @@ impl<'a> Scene<'a> {
             let kick_acc = keep_acc && co.kick != 0.0;
             let grav = g != Vec2::zeros();
             match (damp != Damping::NONE, kick_acc || grav, stats) {
+                // Local damping alone, with AVX two disks at a time (the
+                // same bits; the energies still summed disk by disk).
+                #[cfg(target_arch = "x86_64")]
+                (true, _, _)
+                    if damp.local > 0.0
+                        && damp.viscous == 0.0
+                        && self.lanes == crate::lanes::Lanes::Four =>
+                {
+                    let lk = super::sweeps::LocalKick {
+                        f: &mut *df,
+                        t: &mut *dtq,
+                        v: &mut *dv,
+                        w: &mut *dw,
+                        im: ims,
+                        ii: iis,
+                        mass: masses,
+                        inertia: inertias,
+                        acc,
+                        acc_w,
+                        mag2: &mut *mag2,
+                        g,
+                        local: damp.local,
+                        eval: co.eval,
+                        kick_old: co.kick,
+                        kick: c_new_dt,
+                    };
+                    let mut ke = super::sweeps::KineticSums::default();
+                    use super::sweeps::local_kick_avx as lk_avx;
+                    // SAFETY: `Four` comes from `Lanes::detect` finding AVX
+                    // (directly, or through `Scene::set_lanes`, which
+                    // checks it).
+                    let b = unsafe {
+                        match (keep_acc, stats) {
+                            (true, true) => lk_avx::<true, true>(lk, &mut ke),
+                            (true, false) => lk_avx::<true, false>(lk, &mut ke),
+                            (false, true) => lk_avx::<false, true>(lk, &mut ke),
+                            (false, false) => lk_avx::<false, false>(lk, &mut ke),
+                        }
+                    };
+                    (v_max, a_max, check) = (b.v2_max, b.a2_max, b.probe);
+                    (ke_t, ke_r) = (ke.translational, ke.rotational);
+                }
                 (true, _, true) => kick!(true, keep_acc, true, true),
                 (true, _, false) => kick!(true, keep_acc, true, false),
                 (false, true, true) => kick!(false, kick_acc, grav, true),

@@ -338,6 +338,229 @@ pub(crate) unsafe fn stats_kick_avx(
     b
 }
 
+/// The arrays and weights of a kick with local damping (see
+/// [`local_kick_avx`]).
+pub(crate) struct LocalKick<'a> {
+    /// Forces and torques, damped in place.
+    pub f: &'a mut [Vec2],
+    pub t: &'a mut [Real],
+    /// Drift velocities and spins, kicked in place.
+    pub v: &'a mut [Vec2],
+    pub w: &'a mut [Real],
+    pub im: &'a [Real],
+    pub ii: &'a [Real],
+    pub mass: &'a [Real],
+    pub inertia: &'a [Real],
+    /// The drift's kept accelerations (times dt), read with `ACC`.
+    pub acc: &'a [Vec2],
+    pub acc_w: &'a [Real],
+    /// Squared undamped forces, written with `STATS`.
+    pub mag2: &'a mut [Real],
+    /// Gravity (length / time^2), added to every force as `g m`.
+    pub g: Vec2,
+    /// Local damping coefficient (above 0).
+    pub local: Real,
+    /// The integrator's weights of the old acceleration in the evaluation
+    /// velocity and in the kick, and its new-force weight times dt.
+    pub eval: Real,
+    pub kick_old: Real,
+    pub kick: Real,
+}
+
+/// `f` damped locally against the motion `v`, lane by lane as
+/// [`crate::integrate::Damping::apply`] without viscous damping: `f -
+/// (local |f|)` where `v > 0`, `f - (-(local |f|))` where `v < 0` or NaN,
+/// `f` where `v == 0`.
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+unsafe fn local_damped(
+    f: core::arch::x86_64::__m256d,
+    v: core::arch::x86_64::__m256d,
+    local: core::arch::x86_64::__m256d,
+) -> core::arch::x86_64::__m256d {
+    use core::arch::x86_64::*;
+    let zero = _mm256_setzero_pd();
+    let sign = _mm256_set1_pd(-0.0);
+    let d = _mm256_mul_pd(local, _mm256_andnot_pd(sign, f));
+    let signed = _mm256_blendv_pd(
+        _mm256_xor_pd(d, sign),
+        d,
+        _mm256_cmp_pd::<_CMP_GT_OQ>(v, zero),
+    );
+    _mm256_blendv_pd(
+        f,
+        _mm256_sub_pd(f, signed),
+        _mm256_cmp_pd::<_CMP_NEQ_UQ>(v, zero),
+    )
+}
+
+/// [`local_damped`] for two lanes (the spins of two disks).
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+unsafe fn local_damped2(
+    f: core::arch::x86_64::__m128d,
+    v: core::arch::x86_64::__m128d,
+    local: core::arch::x86_64::__m128d,
+) -> core::arch::x86_64::__m128d {
+    use core::arch::x86_64::*;
+    let zero = _mm_setzero_pd();
+    let sign = _mm_set1_pd(-0.0);
+    let d = _mm_mul_pd(local, _mm_andnot_pd(sign, f));
+    let signed = _mm_blendv_pd(_mm_xor_pd(d, sign), d, _mm_cmp_pd::<_CMP_GT_OQ>(v, zero));
+    _mm_blendv_pd(f, _mm_sub_pd(f, signed), _mm_cmp_pd::<_CMP_NEQ_UQ>(v, zero))
+}
+
+/// The kick with local (PFC) damping and no viscous damping, gravity or
+/// other forces, two disks at a time, with the operations of the one-disk
+/// loop of the step lane by lane: the evaluation velocity `v + a eval`
+/// (with `ACC`), each force and torque component damped against it and
+/// written back, `v += a kick_old + f (kick im)`, bounds and, with
+/// `STATS`, the squared undamped forces and the kinetic energies summed in
+/// disk order. Every slice is at least as long as `v`.
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+pub(crate) unsafe fn local_kick_avx<const ACC: bool, const STATS: bool>(
+    k: LocalKick,
+    ke: &mut KineticSums,
+) -> KickBounds {
+    use core::arch::x86_64::*;
+    let n = k.v.len();
+    let (f, t, v, w) = (&mut k.f[..n], &mut k.t[..n], k.v, &mut k.w[..n]);
+    let (im, ii, mass, inertia) = (&k.im[..n], &k.ii[..n], &k.mass[..n], &k.inertia[..n]);
+    let (acc, acc_w) = if ACC {
+        (&k.acc[..n], &k.acc_w[..n])
+    } else {
+        (k.acc, k.acc_w)
+    };
+    let mag2 = if STATS { &mut k.mag2[..n] } else { k.mag2 };
+    let even = n & !1;
+    let (mut v2m, mut a2m) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+    let (mut pv, mut pw) = (_mm256_setzero_pd(), _mm_setzero_pd());
+    let cv = _mm_set1_pd(k.kick);
+    let half = _mm_set1_pd(0.5);
+    let (eval4, old4) = (_mm256_set1_pd(k.eval), _mm256_set1_pd(k.kick_old));
+    let local4 = _mm256_set1_pd(k.local);
+    let local2 = _mm_set1_pd(k.local);
+    // [gx gy gx gy], times each disk's mass.
+    let g4 = _mm256_set_pd(k.g.y, k.g.x, k.g.y, k.g.x);
+    let mut q = 0;
+    while q < even {
+        // SAFETY: `q + 1 < n` and every slice used has `n` entries (a
+        // `Vec2` is two reals); AVX is enabled for this function.
+        unsafe {
+            let fp = f.as_mut_ptr().add(q) as *mut Real;
+            let vp = v.as_mut_ptr().add(q) as *mut Real;
+            let tp = t.as_mut_ptr().add(q);
+            let wp = w.as_mut_ptr().add(q);
+            let mv = _mm_loadu_pd(mass.as_ptr().add(q));
+            let f0 = _mm256_add_pd(_mm256_loadu_pd(fp), _mm256_mul_pd(g4, spread(mv)));
+            let t0 = _mm_loadu_pd(tp);
+            if STATS {
+                let f2 = _mm256_hadd_pd(_mm256_mul_pd(f0, f0), _mm256_mul_pd(f0, f0));
+                _mm_storeu_pd(
+                    mag2.as_mut_ptr().add(q),
+                    _mm_add_pd(one_each(f2), _mm_setzero_pd()),
+                );
+            }
+            let (mut vd, mut wd) = (_mm256_loadu_pd(vp), _mm_loadu_pd(wp));
+            let (mut ve, mut we) = (vd, wd);
+            if ACC {
+                let a = _mm256_loadu_pd(acc.as_ptr().add(q) as *const Real);
+                let aw = _mm_loadu_pd(acc_w.as_ptr().add(q));
+                ve = _mm256_add_pd(ve, _mm256_mul_pd(a, eval4));
+                we = _mm_add_pd(we, _mm_mul_pd(aw, _mm256_castpd256_pd128(eval4)));
+                vd = _mm256_add_pd(vd, _mm256_mul_pd(a, old4));
+                wd = _mm_add_pd(wd, _mm_mul_pd(aw, _mm256_castpd256_pd128(old4)));
+            }
+            let fd = local_damped(f0, ve, local4);
+            let td = local_damped2(t0, we, local2);
+            _mm256_storeu_pd(fp, fd);
+            _mm_storeu_pd(tp, td);
+            let imv = _mm_loadu_pd(im.as_ptr().add(q));
+            let vn = _mm256_add_pd(vd, _mm256_mul_pd(fd, spread(_mm_mul_pd(cv, imv))));
+            let wn = _mm_add_pd(
+                wd,
+                _mm_mul_pd(td, _mm_mul_pd(cv, _mm_loadu_pd(ii.as_ptr().add(q)))),
+            );
+            _mm256_storeu_pd(vp, vn);
+            _mm_storeu_pd(wp, wn);
+            let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
+            let im2 = spread(imv);
+            let f2 = _mm256_hadd_pd(_mm256_mul_pd(fd, fd), _mm256_mul_pd(fd, fd));
+            let a2 = _mm256_mul_pd(_mm256_mul_pd(f2, im2), im2);
+            v2m = _mm256_max_pd(v2, v2m);
+            a2m = _mm256_max_pd(a2, a2m);
+            pv = _mm256_add_pd(pv, _mm256_sub_pd(vn, vn));
+            pw = _mm_add_pd(pw, _mm_sub_pd(wn, wn));
+            if STATS {
+                let et = _mm_mul_pd(_mm_mul_pd(half, mv), one_each(v2));
+                let er = _mm_mul_pd(
+                    _mm_mul_pd(_mm_mul_pd(half, _mm_loadu_pd(inertia.as_ptr().add(q))), wn),
+                    wn,
+                );
+                ke.translational += _mm_cvtsd_f64(et);
+                ke.translational += _mm_cvtsd_f64(_mm_unpackhi_pd(et, et));
+                ke.rotational += _mm_cvtsd_f64(er);
+                ke.rotational += _mm_cvtsd_f64(_mm_unpackhi_pd(er, er));
+            }
+        }
+        q += 2;
+    }
+    // SAFETY: AVX is enabled here.
+    let mut b = unsafe { lane_bounds(v2m, a2m, pv, pw) };
+    // The last disk of an odd count, as the one-disk loop takes it.
+    let damp = crate::integrate::Damping {
+        local: k.local,
+        viscous: 0.0,
+    };
+    for q in even..n {
+        let fq = f[q] + k.g * mass[q];
+        if STATS {
+            mag2[q] = fq.x * fq.x + fq.y * fq.y + 0.0;
+        }
+        let (mut vd, mut wd) = (v[q], w[q]);
+        let (mut ve, mut we) = (vd, wd);
+        if ACC {
+            ve += acc[q] * k.eval;
+            we += acc_w[q] * k.eval;
+            vd += acc[q] * k.kick_old;
+            wd += acc_w[q] * k.kick_old;
+        }
+        let fd = Vec2::new(
+            damp.apply(fq.x, ve.x, mass[q]),
+            damp.apply(fq.y, ve.y, mass[q]),
+        );
+        let td = damp.apply(t[q], we, inertia[q]);
+        f[q] = fd;
+        t[q] = td;
+        let vq = vd + fd * (k.kick * im[q]);
+        let wq = wd + td * (k.kick * ii[q]);
+        v[q] = vq;
+        w[q] = wq;
+        let v2 = vq.x * vq.x + vq.y * vq.y;
+        if STATS {
+            ke.translational += 0.5 * mass[q] * v2;
+            ke.rotational += 0.5 * inertia[q] * wq * wq;
+        }
+        let a2 = (fd.x * fd.x + fd.y * fd.y) * im[q] * im[q];
+        b.v2_max = select_max(b.v2_max, v2);
+        b.a2_max = select_max(b.a2_max, a2);
+        b.probe += finite_probe(vq.x) + finite_probe(vq.y) + finite_probe(wq);
+    }
+    b
+}
+
 #[inline(always)]
 fn plain_kick_body(
     f: &[Vec2],
@@ -652,6 +875,7 @@ fn still_drift_body<const KEEP: bool, const KEEP_W: bool>(
 pub(crate) mod tests {
     use super::*;
     use crate::lanes::Lanes;
+    use alloc::format;
     use alloc::vec::Vec;
 
     /// Deterministic values in [-1, 1).
@@ -759,6 +983,127 @@ pub(crate) mod tests {
             assert_eq!(mag, mag0);
             assert_eq!((b.v2_max, b.a2_max, b.probe), (v2m, a2m, 0.0));
             assert_eq!((ke.translational, ke.rotational), (ket, ker));
+        }
+    }
+
+    /// The kick with local damping gives the one-disk loop's bits, with and
+    /// without old accelerations and statistics, with gravity, and with
+    /// velocities that are zero, negative or NaN in some components.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_local_kick_gives_the_one_disk_loop_bits() {
+        use crate::integrate::Damping;
+        if Lanes::detect() != Lanes::Four {
+            return;
+        }
+        for n in [0, 1, 2, 7, 64] {
+            let (f0, t0) = (vecs(n, 1), values(n, 2));
+            let im: Vec<Real> = values(n, 3).iter().map(|x| 1.5 + x).collect();
+            let ii: Vec<Real> = values(n, 4).iter().map(|x| 2.5 + x).collect();
+            let mass: Vec<Real> = im.iter().map(|x| 1.0 / x).collect();
+            let inertia: Vec<Real> = ii.iter().map(|x| 1.0 / x).collect();
+            let (acc, acc_w) = (vecs(n, 7), values(n, 8));
+            let (mut v0, mut w0) = (vecs(n, 5), values(n, 6));
+            for k in (0..n).step_by(3) {
+                v0[k].x = 0.0;
+                w0[k] = -0.0;
+            }
+            if n > 5 {
+                v0[5].y = Real::NAN;
+            }
+            let (c, eval, old, local) = (0.37, 0.5, 0.25, 0.7);
+            let g = Vec2::new(0.1, -0.3);
+            let damp = Damping {
+                local,
+                viscous: 0.0,
+            };
+            for (with_acc, stats) in [(false, false), (false, true), (true, false), (true, true)] {
+                // The reference, as the step's one-disk loop.
+                let (mut f, mut t, mut v, mut w) = (f0.clone(), t0.clone(), v0.clone(), w0.clone());
+                let mut mag = alloc::vec![0.0; n];
+                let (mut v2m, mut a2m, mut ket, mut ker, mut probe) = (0.0, 0.0, 0.0, 0.0, 0.0);
+                for k in 0..n {
+                    let fk = f[k] + g * mass[k];
+                    if stats {
+                        mag[k] = fk.x * fk.x + fk.y * fk.y + 0.0;
+                    }
+                    let (mut vd, mut wd) = (v[k], w[k]);
+                    let (mut ve, mut we) = (vd, wd);
+                    if with_acc {
+                        ve += acc[k] * eval;
+                        we += acc_w[k] * eval;
+                        vd += acc[k] * old;
+                        wd += acc_w[k] * old;
+                    }
+                    let fd = Vec2::new(
+                        damp.apply(fk.x, ve.x, mass[k]),
+                        damp.apply(fk.y, ve.y, mass[k]),
+                    );
+                    let td = damp.apply(t[k], we, inertia[k]);
+                    f[k] = fd;
+                    t[k] = td;
+                    v[k] = vd + fd * (c * im[k]);
+                    w[k] = wd + td * (c * ii[k]);
+                    let v2 = v[k].x * v[k].x + v[k].y * v[k].y;
+                    if stats {
+                        ket += 0.5 * mass[k] * v2;
+                        ker += 0.5 * inertia[k] * w[k] * w[k];
+                    }
+                    let a2 = (fd.x * fd.x + fd.y * fd.y) * im[k] * im[k];
+                    v2m = select_max(v2m, v2);
+                    a2m = select_max(a2m, a2);
+                    probe += finite_probe(v[k].x) + finite_probe(v[k].y) + finite_probe(w[k]);
+                }
+                let (mut f1, mut t1, mut v1, mut w1) =
+                    (f0.clone(), t0.clone(), v0.clone(), w0.clone());
+                let mut mag1 = alloc::vec![0.0; n];
+                let mut ke = KineticSums::default();
+                let lk = LocalKick {
+                    f: &mut f1,
+                    t: &mut t1,
+                    v: &mut v1,
+                    w: &mut w1,
+                    im: &im,
+                    ii: &ii,
+                    mass: &mass,
+                    inertia: &inertia,
+                    acc: &acc,
+                    acc_w: &acc_w,
+                    mag2: &mut mag1,
+                    g,
+                    local,
+                    eval,
+                    kick_old: old,
+                    kick: c,
+                };
+                // SAFETY: AVX was found above.
+                let b = unsafe {
+                    match (with_acc, stats) {
+                        (true, true) => local_kick_avx::<true, true>(lk, &mut ke),
+                        (true, false) => local_kick_avx::<true, false>(lk, &mut ke),
+                        (false, true) => local_kick_avx::<false, true>(lk, &mut ke),
+                        (false, false) => local_kick_avx::<false, false>(lk, &mut ke),
+                    }
+                };
+                let bits = |x: &[Vec2]| -> Vec<u64> {
+                    x.iter()
+                        .flat_map(|a| [a.x.to_bits(), a.y.to_bits()])
+                        .collect()
+                };
+                let rbits = |x: &[Real]| -> Vec<u64> { x.iter().map(|a| a.to_bits()).collect() };
+                let tag = format!("n {n} acc {with_acc} stats {stats}");
+                assert_eq!(bits(&f1), bits(&f), "{tag}");
+                assert_eq!(rbits(&t1), rbits(&t), "{tag}");
+                assert_eq!(bits(&v1), bits(&v), "{tag}");
+                assert_eq!(rbits(&w1), rbits(&w), "{tag}");
+                assert_eq!(rbits(&mag1), rbits(&mag), "{tag}");
+                assert_eq!((b.v2_max, b.a2_max), (v2m, a2m), "{tag}");
+                assert_eq!(b.probe.is_nan(), probe.is_nan(), "{tag}");
+                if stats {
+                    assert_eq!(ke.translational.to_bits(), ket.to_bits(), "{tag}");
+                    assert_eq!(ke.rotational.to_bits(), ker.to_bits(), "{tag}");
+                }
+            }
         }
     }
 
