@@ -962,16 +962,41 @@ mod tests {
         }
     }
 
-    /// Every width of the pair loop's roots and normals steps a scene to
-    /// the same bits, in a still and in a compressing cell.
+    /// Every width of the pair loop's roots and normals (and of the
+    /// sweeps, which go two disks at a time with AVX) steps a scene to the
+    /// same bits, in a still and in a compressing cell, without damping,
+    /// with local damping and gravity, and with local and viscous damping.
     #[test]
     fn every_lane_width_gives_the_same_bits() {
+        use crate::integrate::Damping;
         use crate::lanes::Lanes;
         use alloc::vec::Vec;
-        for l in [Mat2::zeros(), Mat2::new(-0.2, 0.05, 0.0, -0.1)] {
+        let dampings = [
+            (Damping::NONE, Vec2::zeros()),
+            (
+                Damping {
+                    local: 0.3,
+                    viscous: 0.0,
+                },
+                Vec2::new(0.0, -0.5),
+            ),
+            (
+                Damping {
+                    local: 0.3,
+                    viscous: 0.5,
+                },
+                Vec2::zeros(),
+            ),
+        ];
+        let cells = [Mat2::zeros(), Mat2::new(-0.2, 0.05, 0.0, -0.1)];
+        for (l, (damping, gravity)) in cells.into_iter().flat_map(|l| dampings.map(|d| (l, d))) {
             let mut states = Vec::new();
             for lanes in [Lanes::One, Lanes::baseline(), Lanes::detect()] {
                 let mut sc = gas(l);
+                let mut p = *sc.params();
+                p.damping = damping;
+                p.gravity = gravity;
+                sc.set_params(p).unwrap();
                 sc.set_lanes(lanes).unwrap();
                 assert_eq!(sc.lanes(), lanes);
                 let dt = 0.2 * sc.critical_time_step();

@@ -1,6 +1,7 @@
 //! The per-disk loops of most steps, two disks at a time: the drift in a
 //! still cell without a rebuild, and the kick without damping, gravity, old
-//! accelerations or statistics. With AVX (where
+//! accelerations or statistics; with AVX also the kick with statistics and
+//! the kick with local damping (and gravity). With AVX (where
 //! [`crate::lanes::Lanes::detect`] found it) they are written in its
 //! intrinsics, two disks per 256-bit operation (a disk's velocity, position
 //! or force is two neighbouring reals); elsewhere as two-disk loops of
@@ -80,7 +81,12 @@ pub(crate) fn plain_kick(
 #[inline]
 pub(crate) unsafe fn spread(a: core::arch::x86_64::__m128d) -> core::arch::x86_64::__m256d {
     use core::arch::x86_64::{_mm256_set_m128d, _mm_unpackhi_pd, _mm_unpacklo_pd};
-    _mm256_set_m128d(_mm_unpackhi_pd(a, a), _mm_unpacklo_pd(a, a))
+    // SAFETY: AVX is enabled here (before Rust 1.87 these calls need the block;
+    // after, it is redundant).
+    #[allow(unused_unsafe)]
+    unsafe {
+        _mm256_set_m128d(_mm_unpackhi_pd(a, a), _mm_unpacklo_pd(a, a))
+    }
 }
 
 /// The four lanes of `a`.
@@ -226,7 +232,11 @@ unsafe fn plain_kick_avx(
 #[inline]
 unsafe fn one_each(a: core::arch::x86_64::__m256d) -> core::arch::x86_64::__m128d {
     use core::arch::x86_64::{_mm256_castpd256_pd128, _mm256_extractf128_pd, _mm_unpacklo_pd};
-    _mm_unpacklo_pd(_mm256_castpd256_pd128(a), _mm256_extractf128_pd::<1>(a))
+    // SAFETY: as in `spread`.
+    #[allow(unused_unsafe)]
+    unsafe {
+        _mm_unpacklo_pd(_mm256_castpd256_pd128(a), _mm256_extractf128_pd::<1>(a))
+    }
 }
 
 /// The sums of a kick with statistics: the kinetic energies, added disk by
@@ -383,19 +393,23 @@ unsafe fn local_damped(
     local: core::arch::x86_64::__m256d,
 ) -> core::arch::x86_64::__m256d {
     use core::arch::x86_64::*;
-    let zero = _mm256_setzero_pd();
-    let sign = _mm256_set1_pd(-0.0);
-    let d = _mm256_mul_pd(local, _mm256_andnot_pd(sign, f));
-    let signed = _mm256_blendv_pd(
-        _mm256_xor_pd(d, sign),
-        d,
-        _mm256_cmp_pd::<_CMP_GT_OQ>(v, zero),
-    );
-    _mm256_blendv_pd(
-        f,
-        _mm256_sub_pd(f, signed),
-        _mm256_cmp_pd::<_CMP_NEQ_UQ>(v, zero),
-    )
+    // SAFETY: as in `spread`.
+    #[allow(unused_unsafe)]
+    unsafe {
+        let zero = _mm256_setzero_pd();
+        let sign = _mm256_set1_pd(-0.0);
+        let d = _mm256_mul_pd(local, _mm256_andnot_pd(sign, f));
+        let signed = _mm256_blendv_pd(
+            _mm256_xor_pd(d, sign),
+            d,
+            _mm256_cmp_pd::<_CMP_GT_OQ>(v, zero),
+        );
+        _mm256_blendv_pd(
+            f,
+            _mm256_sub_pd(f, signed),
+            _mm256_cmp_pd::<_CMP_NEQ_UQ>(v, zero),
+        )
+    }
 }
 
 /// [`local_damped`] for two lanes (the spins of two disks).
@@ -411,14 +425,18 @@ unsafe fn local_damped2(
     local: core::arch::x86_64::__m128d,
 ) -> core::arch::x86_64::__m128d {
     use core::arch::x86_64::*;
-    let zero = _mm_setzero_pd();
-    let sign = _mm_set1_pd(-0.0);
-    let d = _mm_mul_pd(local, _mm_andnot_pd(sign, f));
-    let signed = _mm_blendv_pd(_mm_xor_pd(d, sign), d, _mm_cmp_pd::<_CMP_GT_OQ>(v, zero));
-    _mm_blendv_pd(f, _mm_sub_pd(f, signed), _mm_cmp_pd::<_CMP_NEQ_UQ>(v, zero))
+    // SAFETY: as in `spread`.
+    #[allow(unused_unsafe)]
+    unsafe {
+        let zero = _mm_setzero_pd();
+        let sign = _mm_set1_pd(-0.0);
+        let d = _mm_mul_pd(local, _mm_andnot_pd(sign, f));
+        let signed = _mm_blendv_pd(_mm_xor_pd(d, sign), d, _mm_cmp_pd::<_CMP_GT_OQ>(v, zero));
+        _mm_blendv_pd(f, _mm_sub_pd(f, signed), _mm_cmp_pd::<_CMP_NEQ_UQ>(v, zero))
+    }
 }
 
-/// The kick with local (PFC) damping and no viscous damping, gravity or
+/// The kick with local (PFC) damping, gravity and no viscous damping or
 /// other forces, two disks at a time, with the operations of the one-disk
 /// loop of the step lane by lane: the evaluation velocity `v + a eval`
 /// (with `ACC`), each force and torque component damped against it and
@@ -1008,7 +1026,9 @@ pub(crate) mod tests {
                 v0[k].x = 0.0;
                 w0[k] = -0.0;
             }
-            if n > 5 {
+            // A NaN velocity in the longest case only, so that the others
+            // compare finite energies (and their order of summation).
+            if n == 64 {
                 v0[5].y = Real::NAN;
             }
             let (c, eval, old, local) = (0.37, 0.5, 0.25, 0.7);
