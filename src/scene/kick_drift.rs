@@ -210,15 +210,15 @@ unsafe fn kick_drift_avx<const KEEP: bool>(
     s: KickDriftStep,
     n: usize,
 ) -> (KickBounds, Real) {
-    use super::sweeps::{lane_bounds, merge, probe_sum, spread};
+    use super::sweeps::{merge, probe_sum, spread, KickLanes};
     use core::arch::x86_64::*;
     let mut arrays = Arrays::cut::<KEEP>(now, next, (im, ii), acc, n);
     let d = &mut arrays;
     let even = n & !1;
     let (kick2, pre2, dt2) = (_mm_set1_pd(s.kick), _mm_set1_pd(s.pre), _mm_set1_pd(s.dt));
     let (pre4, dt4) = (_mm256_set1_pd(s.pre), _mm256_set1_pd(s.dt));
-    let (mut v2m, mut a2m) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-    let (mut pv, mut pw) = (_mm256_setzero_pd(), _mm_setzero_pd());
+    // SAFETY: AVX is enabled here.
+    let mut lanes = unsafe { KickLanes::new() };
     let (mut px, mut pt) = (_mm256_setzero_pd(), _mm_setzero_pd());
     let mut k = 0;
     while k < even {
@@ -232,23 +232,16 @@ unsafe fn kick_drift_avx<const KEEP: bool>(
             let tv = _mm_loadu_pd(d.t.as_ptr().add(k));
             // The kick.
             let vp = d.v.as_mut_ptr().add(k) as *mut Real;
-            let vn = _mm256_add_pd(
-                _mm256_loadu_pd(vp),
-                _mm256_mul_pd(fv, spread(_mm_mul_pd(kick2, imv))),
+            let wp = d.w.as_mut_ptr().add(k);
+            let (vn, wn, _) = lanes.kick(
+                (_mm256_loadu_pd(vp), _mm_loadu_pd(wp)),
+                (fv, tv),
+                (imv, iiv),
+                kick2,
             );
             _mm256_storeu_pd(vp, vn);
-            let wp = d.w.as_mut_ptr().add(k);
-            let wn = _mm_add_pd(_mm_loadu_pd(wp), _mm_mul_pd(tv, _mm_mul_pd(kick2, iiv)));
             _mm_storeu_pd(wp, wn);
-            let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
             let im2 = spread(imv);
-            let f2 = _mm256_hadd_pd(_mm256_mul_pd(fv, fv), _mm256_mul_pd(fv, fv));
-            let a2 = _mm256_mul_pd(_mm256_mul_pd(f2, im2), im2);
-            // `max(x, m)` is `x > m ? x : m`, the scalar select.
-            v2m = _mm256_max_pd(v2, v2m);
-            a2m = _mm256_max_pd(a2, a2m);
-            pv = _mm256_add_pd(pv, _mm256_sub_pd(vn, vn));
-            pw = _mm_add_pd(pw, _mm_sub_pd(wn, wn));
             // The drift.
             let a = _mm256_mul_pd(fv, im2);
             let vd = _mm256_add_pd(vn, _mm256_mul_pd(a, pre4));
@@ -274,7 +267,7 @@ unsafe fn kick_drift_avx<const KEEP: bool>(
         k += 2;
     }
     // SAFETY: AVX is enabled here.
-    let (head, head_drift) = unsafe { (lane_bounds(v2m, a2m, pv, pw), probe_sum(px, pt)) };
+    let (head, head_drift) = unsafe { (lanes.bounds(), probe_sum(px, pt)) };
     // The last disk of an odd count, as the plain loop takes it.
     let (tail, tail_drift) = kick_drift_body::<KEEP>(&mut arrays, s, even..n);
     (merge(head, tail), head_drift + tail_drift)

@@ -576,7 +576,7 @@ impl<'a> Scene<'a> {
                     // (directly, or through `Scene::set_lanes`, which
                     // checks it).
                     let b = unsafe {
-                        super::sweeps::stats_kick_avx(
+                        super::sweeps::kick_avx::<true>(
                             df,
                             dtq,
                             dv,

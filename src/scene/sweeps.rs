@@ -65,7 +65,19 @@ pub(crate) fn plain_kick(
         // SAFETY: `wide` is set only for `Lanes::Four`, which comes from
         // `Lanes::detect` finding AVX (directly, or through
         // `Scene::set_lanes`, which checks it).
-        return unsafe { plain_kick_avx(f, t, v, w, (im, ii), c) };
+        return unsafe {
+            kick_avx::<false>(
+                f,
+                t,
+                v,
+                w,
+                (im, ii),
+                (&[], &[]),
+                &mut [],
+                c,
+                &mut KineticSums::default(),
+            )
+        };
     }
     let _ = wide;
     plain_kick_body(f, t, v, w, (im, ii), c)
@@ -122,30 +134,6 @@ pub(crate) unsafe fn probe_sum(
         .sum()
 }
 
-/// A kick's bounds from its lane accumulators: the running maxima of
-/// `|v|^2` and `|f / m|^2`, and the probe's two accumulators.
-///
-/// # Safety
-/// The processor has AVX.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-#[inline]
-pub(crate) unsafe fn lane_bounds(
-    v2m: core::arch::x86_64::__m256d,
-    a2m: core::arch::x86_64::__m256d,
-    pv: core::arch::x86_64::__m256d,
-    pw: core::arch::x86_64::__m128d,
-) -> KickBounds {
-    // SAFETY: AVX is enabled here, as in the caller.
-    unsafe {
-        KickBounds {
-            v2_max: top(lanes4(v2m)),
-            a2_max: top(lanes4(a2m)),
-            probe: probe_sum(pv, pw),
-        }
-    }
-}
-
 /// Two sets of kick bounds as one (maxima as selects, probes summed).
 pub(crate) fn merge(a: KickBounds, b: KickBounds) -> KickBounds {
     KickBounds {
@@ -153,73 +141,6 @@ pub(crate) fn merge(a: KickBounds, b: KickBounds) -> KickBounds {
         a2_max: select_max(a.a2_max, b.a2_max),
         probe: a.probe + b.probe,
     }
-}
-
-/// [`plain_kick`] with AVX: two disks per 256-bit operation (a disk's
-/// velocity is two neighbouring reals), the spins two per 128-bit one;
-/// the operations of [`plain_kick_body`] lane by lane.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-unsafe fn plain_kick_avx(
-    f: &[Vec2],
-    t: &[Real],
-    v: &mut [Vec2],
-    w: &mut [Real],
-    (im, ii): (&[Real], &[Real]),
-    c: Real,
-) -> KickBounds {
-    use core::arch::x86_64::*;
-    let n = v.len();
-    let (f, t, w, im, ii) = (&f[..n], &t[..n], &mut w[..n], &im[..n], &ii[..n]);
-    let even = n & !1;
-    let (mut v2m, mut a2m) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-    let (mut pv, mut pw) = (_mm256_setzero_pd(), _mm_setzero_pd());
-    let cv = _mm_set1_pd(c);
-    let mut k = 0;
-    while k < even {
-        // SAFETY: `k + 1 < n` and every slice has `n` entries (a `Vec2` is
-        // two reals); AVX is enabled for this function.
-        unsafe {
-            let fp = f.as_ptr().add(k) as *const Real;
-            let vp = v.as_mut_ptr().add(k) as *mut Real;
-            let fv = _mm256_loadu_pd(fp);
-            let imv = _mm_loadu_pd(im.as_ptr().add(k));
-            let vn = _mm256_add_pd(
-                _mm256_loadu_pd(vp),
-                _mm256_mul_pd(fv, spread(_mm_mul_pd(cv, imv))),
-            );
-            _mm256_storeu_pd(vp, vn);
-            let wp = w.as_mut_ptr().add(k);
-            let tc = _mm_mul_pd(
-                _mm_loadu_pd(t.as_ptr().add(k)),
-                _mm_mul_pd(cv, _mm_loadu_pd(ii.as_ptr().add(k))),
-            );
-            let wn = _mm_add_pd(_mm_loadu_pd(wp), tc);
-            _mm_storeu_pd(wp, wn);
-            // [|v0|^2 |v0|^2 |v1|^2 |v1|^2], each x^2 + y^2.
-            let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
-            let im2 = spread(imv);
-            let f2 = _mm256_hadd_pd(_mm256_mul_pd(fv, fv), _mm256_mul_pd(fv, fv));
-            let a2 = _mm256_mul_pd(_mm256_mul_pd(f2, im2), im2);
-            // `max(x, m)` is `x > m ? x : m`, the scalar select.
-            v2m = _mm256_max_pd(v2, v2m);
-            a2m = _mm256_max_pd(a2, a2m);
-            pv = _mm256_add_pd(pv, _mm256_sub_pd(vn, vn));
-            pw = _mm_add_pd(pw, _mm_sub_pd(wn, wn));
-        }
-        k += 2;
-    }
-    // SAFETY: AVX is enabled here.
-    let head = unsafe { lane_bounds(v2m, a2m, pv, pw) };
-    let tail = plain_kick_body(
-        &f[even..],
-        &t[even..],
-        &mut v[even..],
-        &mut w[even..],
-        (&im[even..], &ii[even..]),
-        c,
-    );
-    merge(head, tail)
 }
 
 /// `[x0, x1]` of `[x0, x0, x1, x1]`: one value per disk of a value spread
@@ -239,6 +160,117 @@ unsafe fn one_each(a: core::arch::x86_64::__m256d) -> core::arch::x86_64::__m128
     }
 }
 
+/// The kick of two disks at a time in AVX, shared by every AVX kick: the
+/// lanes' running maxima of `|v|^2` and `|f / m|^2` and their finiteness
+/// probes, taken in as the disks are kicked.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+pub(crate) struct KickLanes {
+    v2m: core::arch::x86_64::__m256d,
+    a2m: core::arch::x86_64::__m256d,
+    pv: core::arch::x86_64::__m256d,
+    pw: core::arch::x86_64::__m128d,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl KickLanes {
+    /// Maxima and probes at 0.
+    ///
+    /// # Safety
+    /// The processor has AVX.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    pub(crate) unsafe fn new() -> KickLanes {
+        use core::arch::x86_64::{_mm256_setzero_pd, _mm_setzero_pd};
+        // SAFETY: as in `spread`.
+        #[allow(unused_unsafe)]
+        unsafe {
+            KickLanes {
+                v2m: _mm256_setzero_pd(),
+                a2m: _mm256_setzero_pd(),
+                pv: _mm256_setzero_pd(),
+                pw: _mm_setzero_pd(),
+            }
+        }
+    }
+
+    /// Two disks kicked: `v = vd + f (c im)`, `w = wd + t (c ii)` (`c` in
+    /// both lanes of `c2`), their `|v|^2` and `|f / m|^2` taken into the
+    /// maxima and `v`, `w` into the probes. Returns `v`, `w` and
+    /// `[|v0|^2 |v0|^2 |v1|^2 |v1|^2]`.
+    ///
+    /// # Safety
+    /// The processor has AVX.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) unsafe fn kick(
+        &mut self,
+        (vd, wd): (core::arch::x86_64::__m256d, core::arch::x86_64::__m128d),
+        (f, t): (core::arch::x86_64::__m256d, core::arch::x86_64::__m128d),
+        (imv, iiv): (core::arch::x86_64::__m128d, core::arch::x86_64::__m128d),
+        c2: core::arch::x86_64::__m128d,
+    ) -> (
+        core::arch::x86_64::__m256d,
+        core::arch::x86_64::__m128d,
+        core::arch::x86_64::__m256d,
+    ) {
+        use core::arch::x86_64::*;
+        // SAFETY: as in `spread`.
+        #[allow(unused_unsafe)]
+        unsafe {
+            let vn = _mm256_add_pd(vd, _mm256_mul_pd(f, spread(_mm_mul_pd(c2, imv))));
+            let wn = _mm_add_pd(wd, _mm_mul_pd(t, _mm_mul_pd(c2, iiv)));
+            // [|v0|^2 |v0|^2 |v1|^2 |v1|^2], each x^2 + y^2.
+            let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
+            let im2 = spread(imv);
+            let f2 = _mm256_hadd_pd(_mm256_mul_pd(f, f), _mm256_mul_pd(f, f));
+            let a2 = _mm256_mul_pd(_mm256_mul_pd(f2, im2), im2);
+            // `max(x, m)` is `x > m ? x : m`, the scalar select.
+            self.v2m = _mm256_max_pd(v2, self.v2m);
+            self.a2m = _mm256_max_pd(a2, self.a2m);
+            self.pv = _mm256_add_pd(self.pv, _mm256_sub_pd(vn, vn));
+            self.pw = _mm_add_pd(self.pw, _mm_sub_pd(wn, wn));
+            (vn, wn, v2)
+        }
+    }
+
+    /// The kick's bounds over the lanes.
+    ///
+    /// # Safety
+    /// The processor has AVX.
+    #[target_feature(enable = "avx")]
+    #[inline]
+    pub(crate) unsafe fn bounds(self) -> KickBounds {
+        // SAFETY: AVX is enabled here, as in the caller.
+        unsafe {
+            KickBounds {
+                v2_max: top(lanes4(self.v2m)),
+                a2_max: top(lanes4(self.a2m)),
+                probe: probe_sum(self.pv, self.pw),
+            }
+        }
+    }
+}
+
+/// Two disks' squared forces `f.x^2 + f.y^2 + 0`, as the one-disk loop
+/// writes them for the unbalanced force.
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+unsafe fn squared_forces(f: core::arch::x86_64::__m256d) -> core::arch::x86_64::__m128d {
+    use core::arch::x86_64::*;
+    // SAFETY: as in `spread`.
+    #[allow(unused_unsafe)]
+    unsafe {
+        let f2 = _mm256_hadd_pd(_mm256_mul_pd(f, f), _mm256_mul_pd(f, f));
+        _mm_add_pd(one_each(f2), _mm_setzero_pd())
+    }
+}
+
 /// The sums of a kick with statistics: the kinetic energies, added disk by
 /// disk in disk order (as the one-disk loop adds them, so the same bits).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -247,17 +279,50 @@ pub(crate) struct KineticSums {
     pub rotational: Real,
 }
 
-/// [`plain_kick`] that also writes each disk's squared force
-/// (`f.x^2 + f.y^2 + 0`) into `mag2` and adds its kinetic energies
-/// (`(m / 2) |v|^2`, `((I / 2) w) w`) to `ke` in disk order, two disks at
-/// a time in AVX. Every slice is at least as long as `v`.
+impl KineticSums {
+    /// Adds two disks' energies `(m / 2) |v|^2` and `((I / 2) w) w`, the
+    /// first disk's before the second's (`v2` as [`KickLanes::kick`]
+    /// returns it).
+    ///
+    /// # Safety
+    /// The processor has AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    #[inline]
+    unsafe fn add_two(
+        &mut self,
+        (mass, inertia): (core::arch::x86_64::__m128d, core::arch::x86_64::__m128d),
+        v2: core::arch::x86_64::__m256d,
+        w: core::arch::x86_64::__m128d,
+    ) {
+        use core::arch::x86_64::*;
+        // SAFETY: as in `spread`.
+        #[allow(unused_unsafe)]
+        unsafe {
+            let half = _mm_set1_pd(0.5);
+            let et = _mm_mul_pd(_mm_mul_pd(half, mass), one_each(v2));
+            let er = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(half, inertia), w), w);
+            self.translational += _mm_cvtsd_f64(et);
+            self.translational += _mm_cvtsd_f64(_mm_unpackhi_pd(et, et));
+            self.rotational += _mm_cvtsd_f64(er);
+            self.rotational += _mm_cvtsd_f64(_mm_unpackhi_pd(er, er));
+        }
+    }
+}
+
+/// [`plain_kick`] with AVX, two disks per 256-bit operation (a disk's
+/// velocity is two neighbouring reals), the spins two per 128-bit one, the
+/// operations of [`plain_kick_body`] lane by lane; with `STATS` it also
+/// writes each disk's squared force into `mag2` and adds its kinetic
+/// energies to `ke` in disk order (`mass`, `inertia` and `mag2` are read
+/// only then). Every slice used is at least as long as `v`.
 ///
 /// # Safety
 /// The processor has AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 #[allow(clippy::too_many_arguments)]
-pub(crate) unsafe fn stats_kick_avx(
+pub(crate) unsafe fn kick_avx<const STATS: bool>(
     f: &[Vec2],
     t: &[Real],
     v: &mut [Vec2],
@@ -271,75 +336,62 @@ pub(crate) unsafe fn stats_kick_avx(
     use core::arch::x86_64::*;
     let n = v.len();
     let (f, t, w, im, ii) = (&f[..n], &t[..n], &mut w[..n], &im[..n], &ii[..n]);
-    let (mass, inertia, mag2) = (&mass[..n], &inertia[..n], &mut mag2[..n]);
+    let (mass, inertia, mag2) = if STATS {
+        (&mass[..n], &inertia[..n], &mut mag2[..n])
+    } else {
+        (mass, inertia, mag2)
+    };
     let even = n & !1;
-    let (mut v2m, mut a2m) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-    let (mut pv, mut pw) = (_mm256_setzero_pd(), _mm_setzero_pd());
+    // SAFETY: AVX is enabled here.
+    let mut lanes = unsafe { KickLanes::new() };
     let cv = _mm_set1_pd(c);
-    let half = _mm_set1_pd(0.5);
     let mut k = 0;
     while k < even {
-        // SAFETY: `k + 1 < n` and every slice has `n` entries (a `Vec2` is
-        // two reals); AVX is enabled for this function.
+        // SAFETY: `k + 1 < n` and every slice used has `n` entries (a
+        // `Vec2` is two reals); AVX is enabled for this function.
         unsafe {
-            let fp = f.as_ptr().add(k) as *const Real;
             let vp = v.as_mut_ptr().add(k) as *mut Real;
-            let fv = _mm256_loadu_pd(fp);
-            let imv = _mm_loadu_pd(im.as_ptr().add(k));
-            let vn = _mm256_add_pd(
-                _mm256_loadu_pd(vp),
-                _mm256_mul_pd(fv, spread(_mm_mul_pd(cv, imv))),
+            let wp = w.as_mut_ptr().add(k);
+            let fv = _mm256_loadu_pd(f.as_ptr().add(k) as *const Real);
+            let (vn, wn, v2) = lanes.kick(
+                (_mm256_loadu_pd(vp), _mm_loadu_pd(wp)),
+                (fv, _mm_loadu_pd(t.as_ptr().add(k))),
+                (
+                    _mm_loadu_pd(im.as_ptr().add(k)),
+                    _mm_loadu_pd(ii.as_ptr().add(k)),
+                ),
+                cv,
             );
             _mm256_storeu_pd(vp, vn);
-            let wp = w.as_mut_ptr().add(k);
-            let tc = _mm_mul_pd(
-                _mm_loadu_pd(t.as_ptr().add(k)),
-                _mm_mul_pd(cv, _mm_loadu_pd(ii.as_ptr().add(k))),
-            );
-            let wn = _mm_add_pd(_mm_loadu_pd(wp), tc);
             _mm_storeu_pd(wp, wn);
-            // [|v0|^2 |v0|^2 |v1|^2 |v1|^2], each x^2 + y^2.
-            let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
-            let im2 = spread(imv);
-            let f2 = _mm256_hadd_pd(_mm256_mul_pd(fv, fv), _mm256_mul_pd(fv, fv));
-            let a2 = _mm256_mul_pd(_mm256_mul_pd(f2, im2), im2);
-            // `max(x, m)` is `x > m ? x : m`, the scalar select.
-            v2m = _mm256_max_pd(v2, v2m);
-            a2m = _mm256_max_pd(a2, a2m);
-            pv = _mm256_add_pd(pv, _mm256_sub_pd(vn, vn));
-            pw = _mm_add_pd(pw, _mm_sub_pd(wn, wn));
-            _mm_storeu_pd(
-                mag2.as_mut_ptr().add(k),
-                _mm_add_pd(one_each(f2), _mm_setzero_pd()),
-            );
-            let et = _mm_mul_pd(
-                _mm_mul_pd(half, _mm_loadu_pd(mass.as_ptr().add(k))),
-                one_each(v2),
-            );
-            let er = _mm_mul_pd(
-                _mm_mul_pd(_mm_mul_pd(half, _mm_loadu_pd(inertia.as_ptr().add(k))), wn),
-                wn,
-            );
-            ke.translational += _mm_cvtsd_f64(et);
-            ke.translational += _mm_cvtsd_f64(_mm_unpackhi_pd(et, et));
-            ke.rotational += _mm_cvtsd_f64(er);
-            ke.rotational += _mm_cvtsd_f64(_mm_unpackhi_pd(er, er));
+            if STATS {
+                _mm_storeu_pd(mag2.as_mut_ptr().add(k), squared_forces(fv));
+                let m = (
+                    _mm_loadu_pd(mass.as_ptr().add(k)),
+                    _mm_loadu_pd(inertia.as_ptr().add(k)),
+                );
+                ke.add_two(m, v2, wn);
+            }
         }
         k += 2;
     }
     // SAFETY: AVX is enabled here.
-    let mut b = unsafe { lane_bounds(v2m, a2m, pv, pw) };
+    let mut b = unsafe { lanes.bounds() };
     // The last disk of an odd count, as the one-disk loop takes it.
     for k in even..n {
         let fk = f[k];
-        mag2[k] = fk.x * fk.x + fk.y * fk.y + 0.0;
+        if STATS {
+            mag2[k] = fk.x * fk.x + fk.y * fk.y + 0.0;
+        }
         let vk = v[k] + fk * (c * im[k]);
         let wk = w[k] + t[k] * (c * ii[k]);
         v[k] = vk;
         w[k] = wk;
         let v2 = vk.x * vk.x + vk.y * vk.y;
-        ke.translational += 0.5 * mass[k] * v2;
-        ke.rotational += 0.5 * inertia[k] * wk * wk;
+        if STATS {
+            ke.translational += 0.5 * mass[k] * v2;
+            ke.rotational += 0.5 * inertia[k] * wk * wk;
+        }
         let a2 = (fk.x * fk.x + fk.y * fk.y) * im[k] * im[k];
         b.v2_max = select_max(b.v2_max, v2);
         b.a2_max = select_max(b.a2_max, a2);
@@ -412,7 +464,9 @@ unsafe fn local_damped(
     }
 }
 
-/// [`local_damped`] for two lanes (the spins of two disks).
+/// [`local_damped`] for two lanes (the spins of two disks), in the low
+/// half of a 256-bit operation whose high half is zero (a zero motion,
+/// which leaves its zero force as it is).
 ///
 /// # Safety
 /// The processor has AVX.
@@ -422,17 +476,17 @@ unsafe fn local_damped(
 unsafe fn local_damped2(
     f: core::arch::x86_64::__m128d,
     v: core::arch::x86_64::__m128d,
-    local: core::arch::x86_64::__m128d,
+    local: core::arch::x86_64::__m256d,
 ) -> core::arch::x86_64::__m128d {
-    use core::arch::x86_64::*;
+    use core::arch::x86_64::{_mm256_castpd256_pd128, _mm256_zextpd128_pd256};
     // SAFETY: as in `spread`.
     #[allow(unused_unsafe)]
     unsafe {
-        let zero = _mm_setzero_pd();
-        let sign = _mm_set1_pd(-0.0);
-        let d = _mm_mul_pd(local, _mm_andnot_pd(sign, f));
-        let signed = _mm_blendv_pd(_mm_xor_pd(d, sign), d, _mm_cmp_pd::<_CMP_GT_OQ>(v, zero));
-        _mm_blendv_pd(f, _mm_sub_pd(f, signed), _mm_cmp_pd::<_CMP_NEQ_UQ>(v, zero))
+        _mm256_castpd256_pd128(local_damped(
+            _mm256_zextpd128_pd256(f),
+            _mm256_zextpd128_pd256(v),
+            local,
+        ))
     }
 }
 
@@ -463,13 +517,11 @@ pub(crate) unsafe fn local_kick_avx<const ACC: bool, const STATS: bool>(
     };
     let mag2 = if STATS { &mut k.mag2[..n] } else { k.mag2 };
     let even = n & !1;
-    let (mut v2m, mut a2m) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-    let (mut pv, mut pw) = (_mm256_setzero_pd(), _mm_setzero_pd());
+    // SAFETY: AVX is enabled here.
+    let mut lanes = unsafe { KickLanes::new() };
     let cv = _mm_set1_pd(k.kick);
-    let half = _mm_set1_pd(0.5);
     let (eval4, old4) = (_mm256_set1_pd(k.eval), _mm256_set1_pd(k.kick_old));
     let local4 = _mm256_set1_pd(k.local);
-    let local2 = _mm_set1_pd(k.local);
     // [gx gy gx gy], times each disk's mass.
     let g4 = _mm256_set_pd(k.g.y, k.g.x, k.g.y, k.g.x);
     let mut q = 0;
@@ -485,11 +537,7 @@ pub(crate) unsafe fn local_kick_avx<const ACC: bool, const STATS: bool>(
             let f0 = _mm256_add_pd(_mm256_loadu_pd(fp), _mm256_mul_pd(g4, spread(mv)));
             let t0 = _mm_loadu_pd(tp);
             if STATS {
-                let f2 = _mm256_hadd_pd(_mm256_mul_pd(f0, f0), _mm256_mul_pd(f0, f0));
-                _mm_storeu_pd(
-                    mag2.as_mut_ptr().add(q),
-                    _mm_add_pd(one_each(f2), _mm_setzero_pd()),
-                );
+                _mm_storeu_pd(mag2.as_mut_ptr().add(q), squared_forces(f0));
             }
             let (mut vd, mut wd) = (_mm256_loadu_pd(vp), _mm_loadu_pd(wp));
             let (mut ve, mut we) = (vd, wd);
@@ -502,41 +550,28 @@ pub(crate) unsafe fn local_kick_avx<const ACC: bool, const STATS: bool>(
                 wd = _mm_add_pd(wd, _mm_mul_pd(aw, _mm256_castpd256_pd128(old4)));
             }
             let fd = local_damped(f0, ve, local4);
-            let td = local_damped2(t0, we, local2);
+            let td = local_damped2(t0, we, local4);
             _mm256_storeu_pd(fp, fd);
             _mm_storeu_pd(tp, td);
-            let imv = _mm_loadu_pd(im.as_ptr().add(q));
-            let vn = _mm256_add_pd(vd, _mm256_mul_pd(fd, spread(_mm_mul_pd(cv, imv))));
-            let wn = _mm_add_pd(
-                wd,
-                _mm_mul_pd(td, _mm_mul_pd(cv, _mm_loadu_pd(ii.as_ptr().add(q)))),
+            let (vn, wn, v2) = lanes.kick(
+                (vd, wd),
+                (fd, td),
+                (
+                    _mm_loadu_pd(im.as_ptr().add(q)),
+                    _mm_loadu_pd(ii.as_ptr().add(q)),
+                ),
+                cv,
             );
             _mm256_storeu_pd(vp, vn);
             _mm_storeu_pd(wp, wn);
-            let v2 = _mm256_hadd_pd(_mm256_mul_pd(vn, vn), _mm256_mul_pd(vn, vn));
-            let im2 = spread(imv);
-            let f2 = _mm256_hadd_pd(_mm256_mul_pd(fd, fd), _mm256_mul_pd(fd, fd));
-            let a2 = _mm256_mul_pd(_mm256_mul_pd(f2, im2), im2);
-            v2m = _mm256_max_pd(v2, v2m);
-            a2m = _mm256_max_pd(a2, a2m);
-            pv = _mm256_add_pd(pv, _mm256_sub_pd(vn, vn));
-            pw = _mm_add_pd(pw, _mm_sub_pd(wn, wn));
             if STATS {
-                let et = _mm_mul_pd(_mm_mul_pd(half, mv), one_each(v2));
-                let er = _mm_mul_pd(
-                    _mm_mul_pd(_mm_mul_pd(half, _mm_loadu_pd(inertia.as_ptr().add(q))), wn),
-                    wn,
-                );
-                ke.translational += _mm_cvtsd_f64(et);
-                ke.translational += _mm_cvtsd_f64(_mm_unpackhi_pd(et, et));
-                ke.rotational += _mm_cvtsd_f64(er);
-                ke.rotational += _mm_cvtsd_f64(_mm_unpackhi_pd(er, er));
+                ke.add_two((mv, _mm_loadu_pd(inertia.as_ptr().add(q))), v2, wn);
             }
         }
         q += 2;
     }
     // SAFETY: AVX is enabled here.
-    let mut b = unsafe { lane_bounds(v2m, a2m, pv, pw) };
+    let mut b = unsafe { lanes.bounds() };
     // The last disk of an odd count, as the one-disk loop takes it.
     let damp = crate::integrate::Damping {
         local: k.local,
@@ -985,7 +1020,7 @@ pub(crate) mod tests {
             let mut ke = KineticSums::default();
             // SAFETY: AVX was found above.
             let b = unsafe {
-                stats_kick_avx(
+                kick_avx::<true>(
                     &f,
                     &t,
                     &mut v,
