@@ -25,6 +25,7 @@
 mod access;
 mod checkpoint;
 mod config;
+mod contact_sums;
 mod kick_drift;
 mod measure;
 mod moduli;

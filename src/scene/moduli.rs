@@ -1,7 +1,9 @@
 //! Stiffness estimates of the packing, for stress servos.
 
+use super::contact_sums::PairSums;
 use super::Scene;
-use crate::geom::{outer, shift_vec, sqrt, Mat2, Real, Vec2};
+use crate::geom::{Mat2, Real};
+use crate::lanes::Lanes;
 
 impl<'a> Scene<'a> {
     /// The affine (Voigt) estimate of the packing's moduli `C_1111` and
@@ -30,34 +32,22 @@ impl<'a> Scene<'a> {
     /// force (when `stress`) and the unnormalised affine moduli over those
     /// with a normal force (when `moduli`). Volume division is the caller's.
     pub(super) fn contact_pass(&self, stress: bool, moduli: bool) -> (Mat2, Real, Real) {
-        let h = self.cell.h;
-        let (kn, kt) = self.params.model.stiffness();
         let (pairs, shifts) = self.pairs();
-        let forces = self.pair_forces();
-        let mut s = Mat2::zeros();
-        let (mut c1, mut c2) = (0.0, 0.0);
-        for ((pair, n), f) in pairs.iter().zip(shifts).zip(forces) {
-            if f[0] == 0.0 && f[1] == 0.0 {
-                continue;
-            }
-            let (i, j) = (pair[0] as usize, pair[1] as usize);
-            let b = self.s.cur.x[j] + shift_vec(&h, *n) - self.s.cur.x[i];
-            if stress {
-                let d = sqrt(b.norm_squared());
-                let nrm = b / d;
-                let fj = nrm * f[0] + Vec2::new(-nrm.y, nrm.x) * f[1];
-                s -= outer(b, fj);
-            }
-            if moduli && f[0] > 0.0 {
-                let l2 = b.norm_squared();
-                if l2 > 0.0 {
-                    let cross = kt * b.x * b.x * b.y * b.y / l2;
-                    c1 += kn * b.x * b.x * b.x * b.x / l2 + cross;
-                    c2 += kn * b.y * b.y * b.y * b.y / l2 + cross;
-                }
-            }
+        let sums = PairSums {
+            x: self.positions(),
+            pairs,
+            shifts,
+            forces: self.pair_forces(),
+            h: self.cell.h,
+            k: self.params.model.stiffness(),
+        };
+        let wide = self.lanes == Lanes::Four;
+        match (stress, moduli) {
+            (true, true) => sums.sums::<true, true>(wide),
+            (true, false) => sums.sums::<true, false>(wide),
+            (false, true) => sums.sums::<false, true>(wide),
+            (false, false) => (Mat2::zeros(), 0.0, 0.0),
         }
-        (s, c1, c2)
     }
 
     /// Total solid area of the disks (length^2).
