@@ -42,7 +42,7 @@ impl PairSums<'_> {
         self.tail::<STRESS, MODULI>((Mat2::zeros(), 0.0, 0.0), 0..np)
     }
 
-    /// The one-pair loop over `range`, continuing the sums `acc`.
+    /// The one-pair loop over `range`, continuing the sums it is given.
     #[inline(always)]
     fn tail<const STRESS: bool, const MODULI: bool>(
         &self,
