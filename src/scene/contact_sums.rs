@@ -6,6 +6,7 @@
 //! are the bits of the one-pair loop.
 
 use crate::geom::{outer, shift_vec, sqrt, Mat2, Real, Shift, Vec2};
+use crate::lanes::Lanes;
 
 /// What the sums read: positions, the listed pairs with their shifts and
 /// `[normal, tangential]` forces, the cell matrix, and the stiffnesses
@@ -22,10 +23,12 @@ pub(crate) struct PairSums<'a> {
 
 impl PairSums<'_> {
     /// The stress sum (when `STRESS`) and the two moduli sums (when
-    /// `MODULI`), four pairs at a time when `wide` (AVX found).
+    /// `MODULI`), four pairs at a time with [`Lanes::Four`] (which
+    /// [`Lanes::detect`] and `Scene::set_lanes` give only with AVX), one at
+    /// a time otherwise.
     pub(crate) fn sums<const STRESS: bool, const MODULI: bool>(
         &self,
-        wide: bool,
+        lanes: Lanes,
     ) -> (Mat2, Real, Real) {
         let np = self
             .pairs
@@ -33,12 +36,12 @@ impl PairSums<'_> {
             .min(self.shifts.len())
             .min(self.forces.len());
         #[cfg(target_arch = "x86_64")]
-        if wide {
-            // SAFETY: `wide` comes from `Lanes::Four`, which `Lanes::detect`
-            // (or `Scene::set_lanes`, which checks it) gives only with AVX.
+        if lanes == Lanes::Four {
+            // SAFETY: the scene's `Lanes::Four` comes from `Lanes::detect`
+            // (or `Scene::set_lanes`, which checks it), which found AVX.
             return unsafe { self.sums_avx::<STRESS, MODULI>(np) };
         }
-        let _ = wide;
+        let _ = lanes;
         self.tail::<STRESS, MODULI>((Mat2::zeros(), 0.0, 0.0), 0..np)
     }
 
@@ -237,7 +240,8 @@ mod tests {
 
     /// Random disks in a 13 x 9 cell and `np` random pairs with shifts in
     /// -1..=1; the forces are zero for a quarter of the pairs, and only
-    /// normal, only tangential, negative normal or `-0` for others. `twin`
+    /// normal, only tangential, negative normal or `-0` (with a `+0` or `-0`
+    /// tangential force) for others. `twin`
     /// puts one pair's disks on the same point with that force.
     fn lists(np: usize, twin: Option<[Real; 2]>) -> Lists {
         let mut r = SplitMix64::new(np as u64 + 11);
@@ -256,7 +260,7 @@ mod tests {
                 2 => [0.0, u() - 0.5],
                 3 => [u(), 0.0],
                 4 => [-u(), u() - 0.5],
-                5 => [-0.0, 0.0],
+                5 => [-0.0, if u() < 0.5 { 0.0 } else { -0.0 }],
                 _ => [u() * 3.0, u() - 0.5],
             });
         }
@@ -285,21 +289,78 @@ mod tests {
             let l = lists(np, None);
             // A sheared cell, so that the shifts' terms are not zero.
             let sums = l.sums(Mat2::new(13.0, 2.5, 0.0, 9.0), (1e5, 5e4));
-            let one = sums.sums::<true, true>(false);
-            assert_eq!(bits(sums.sums::<true, true>(true)), bits(one), "{np} pairs");
+            let one = sums.sums::<true, true>(Lanes::Two);
             assert_eq!(
-                bits(sums.sums::<true, false>(true)),
-                bits(sums.sums::<true, false>(false))
+                bits(sums.sums::<true, true>(Lanes::Four)),
+                bits(one),
+                "{np} pairs"
             );
             assert_eq!(
-                bits(sums.sums::<false, true>(true)),
-                bits(sums.sums::<false, true>(false))
+                bits(sums.sums::<true, false>(Lanes::Four)),
+                bits(sums.sums::<true, false>(Lanes::Two))
+            );
+            assert_eq!(
+                bits(sums.sums::<false, true>(Lanes::Four)),
+                bits(sums.sums::<false, true>(Lanes::Two))
             );
             // The sums are not trivially zero: a pair of each kind counts.
             if np >= 64 {
                 assert!(one.0.norm() > 0.0 && one.1 > 0.0 && one.2 > 0.0);
             }
         }
+    }
+
+    /// Both results NaN in the same components, and the other bits equal.
+    fn same_or_both_nan(a: (Mat2, Real, Real), b: (Mat2, Real, Real)) -> bool {
+        let (x, y) = (bits(a), bits(b));
+        let nan = |v: u64| Real::from_bits(v).is_nan();
+        x.iter()
+            .zip(&y)
+            .all(|(p, q)| p == q || (nan(*p) && nan(*q)))
+    }
+
+    #[test]
+    fn non_finite_forces_and_positions_give_what_the_one_pair_loop_gives() {
+        if crate::lanes::Lanes::detect() != crate::lanes::Lanes::Four {
+            return;
+        }
+        // A NaN or an infinite force counts as a force in both (its pair is
+        // not skipped); a disk at a NaN position whose pairs carry no force
+        // is skipped in both, inside a group of four and in the tail.
+        let cases: [(usize, [Real; 2]); 5] = [
+            (2, [Real::NAN, 0.0]),
+            (9, [0.0, Real::NAN]),
+            (17, [Real::INFINITY, 0.0]),
+            (22, [0.0, Real::NEG_INFINITY]),
+            (40, [Real::NAN, Real::NAN]),
+        ];
+        for (k, f) in cases {
+            let mut l = lists(42, None);
+            l.forces[k] = f;
+            let sums = l.sums(Mat2::new(13.0, 2.5, 0.0, 9.0), (1e5, 5e4));
+            let (one, four) = (
+                sums.sums::<true, true>(Lanes::Two),
+                sums.sums::<true, true>(Lanes::Four),
+            );
+            assert!(same_or_both_nan(one, four), "force {f:?} at {k}");
+            assert!(one.0.iter().any(|v| !v.is_finite()), "force {f:?} counted");
+        }
+        let mut l = lists(42, None);
+        let far = 10u32;
+        l.x[far as usize] = Vec2::new(Real::NAN, 1.0);
+        for (p, pair) in l.pairs.iter().enumerate() {
+            if pair.contains(&far) {
+                l.forces[p] = [0.0, 0.0];
+            }
+        }
+        // The disk is in at least one pair of a group and, with the last
+        // pairs pointed at it, in the tail too.
+        (l.pairs[1], l.forces[1]) = ([far, 30], [0.0, 0.0]);
+        (l.pairs[41], l.forces[41]) = ([far, 31], [0.0, 0.0]);
+        let sums = l.sums(Mat2::new(13.0, 2.5, 0.0, 9.0), (1e5, 5e4));
+        let one = sums.sums::<true, true>(Lanes::Two);
+        assert_eq!(bits(sums.sums::<true, true>(Lanes::Four)), bits(one));
+        assert!(one.0.iter().all(|v| v.is_finite()) && one.1.is_finite());
     }
 
     #[test]
@@ -310,8 +371,8 @@ mod tests {
         for f in [[1.0, 0.2], [0.0, 0.0]] {
             let l = lists(41, Some(f));
             let sums = l.sums(Mat2::new(13.0, 0.0, 0.0, 9.0), (1e5, 1e5));
-            let one = sums.sums::<true, true>(false);
-            let four = sums.sums::<true, true>(true);
+            let one = sums.sums::<true, true>(Lanes::Two);
+            let four = sums.sums::<true, true>(Lanes::Four);
             // The moduli skip a pair without length, and every sum skips a
             // pair without force.
             assert_eq!(bits(four)[4..], bits(one)[4..]);

@@ -3,7 +3,6 @@
 use super::contact_sums::PairSums;
 use super::Scene;
 use crate::geom::{Mat2, Real};
-use crate::lanes::Lanes;
 
 impl<'a> Scene<'a> {
     /// The affine (Voigt) estimate of the packing's moduli `C_1111` and
@@ -41,11 +40,10 @@ impl<'a> Scene<'a> {
             h: self.cell.h,
             k: self.params.model.stiffness(),
         };
-        let wide = self.lanes == Lanes::Four;
         match (stress, moduli) {
-            (true, true) => sums.sums::<true, true>(wide),
-            (true, false) => sums.sums::<true, false>(wide),
-            (false, true) => sums.sums::<false, true>(wide),
+            (true, true) => sums.sums::<true, true>(self.lanes),
+            (true, false) => sums.sums::<true, false>(self.lanes),
+            (false, true) => sums.sums::<false, true>(self.lanes),
             (false, false) => (Mat2::zeros(), 0.0, 0.0),
         }
     }
