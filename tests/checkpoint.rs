@@ -130,3 +130,42 @@ fn damaged_or_foreign_checkpoints_are_refused_and_change_nothing() {
     let mut d = gas(150, 0.3, 0.5, 0.4, frictionless(1e4, 0.1), 9);
     assert_eq!(d.restore_checkpoint(&buf), Err(Status::CapacityExceeded));
 }
+
+#[test]
+fn a_checkpoint_whose_pairs_name_missing_disks_is_refused() {
+    let mut a = busy(Integrator::VelocityVerlet);
+    let dt = 0.2 * a.critical_time_step();
+    for _ in 0..20 {
+        a.step(dt).unwrap();
+    }
+    let mut buf = vec![0u8; a.checkpoint_size()];
+    a.write_checkpoint(&mut buf).unwrap();
+    // The pair list's bytes, found whole; one partner index set beyond the
+    // disks, and the checksum made good again.
+    let pairs = a.pairs().0;
+    assert!(pairs.len() >= 2, "{} pairs", pairs.len());
+    let bytes: Vec<u8> = pairs
+        .iter()
+        .flat_map(|p| p.iter().flat_map(|v| v.to_ne_bytes()))
+        .collect();
+    let at = buf
+        .windows(bytes.len())
+        .position(|w| w == bytes.as_slice())
+        .expect("the pair list in the checkpoint");
+    for (k, index) in [(pairs.len() - 1, a.len() as u32), (0, u32::MAX)] {
+        let mut bad = buf.clone();
+        let j = at + 8 * k + 4;
+        bad[j..j + 4].copy_from_slice(&index.to_ne_bytes());
+        let body = bad.len() - 8;
+        let sum = dem2d::scene::checkpoint_checksum(&bad[..body]);
+        bad[body..].copy_from_slice(&sum.to_ne_bytes());
+        let mut b = busy(Integrator::VelocityVerlet);
+        let before = snapshot(&b);
+        assert_eq!(b.restore_checkpoint(&bad), Err(Status::InvalidArgument));
+        assert_eq!(snapshot(&b), before);
+    }
+    // The untouched checkpoint still restores.
+    let mut b = busy(Integrator::VelocityVerlet);
+    b.restore_checkpoint(&buf).unwrap();
+    assert_eq!(snapshot(&b), snapshot(&a));
+}

@@ -185,16 +185,35 @@ fn read_stats(r: &mut Source) -> Result<StepStats> {
 
 /// Bytes of the arrays `write_state` writes, for the given counts (kept
 /// next to it: a new array goes into both).
+/// Bytes per particle of the state arrays before the pair list (the
+/// dynamic and the static ones), and of the scratch arrays after the walls.
+const PER_PARTICLE: usize = 3 * V2 + 3 * 8 + 5 * 8 + 4 + V2;
+const PER_PARTICLE_SCRATCH: usize = V2 + 8;
+const V2: usize = core::mem::size_of::<Vec2>();
+
 fn array_bytes(n: usize, nw: usize, np: usize, nwp: usize, hl: usize) -> usize {
-    let v2 = core::mem::size_of::<Vec2>();
     let wall = core::mem::size_of::<crate::wall::Wall>();
-    let dynamic = 3 * v2 + 3 * 8;
-    let statics = 5 * 8 + 4 + v2;
-    let scratch = v2 + 8;
-    n * (dynamic + statics + scratch)
-        + np * (8 + 8 + 8 + 8 * hl + 16)
+    n * (PER_PARTICLE + PER_PARTICLE_SCRATCH)
+        + np * pair_bytes(hl)
         + nwp * (8 * hl + 16 + 8)
-        + nw * (2 * v2 + wall)
+        + nw * (2 * V2 + wall)
+}
+
+/// Bytes per listed pair: the pair, its shift and constant, its histories
+/// and its force.
+fn pair_bytes(hl: usize) -> usize {
+    8 + 8 + 8 + 8 * hl + 16
+}
+
+/// Whether the `count` index pairs (two `u32` each) at `at` in `body` are
+/// below `limits`.
+fn indices_below(body: &[u8], at: usize, count: usize, limits: [usize; 2]) -> bool {
+    body.get(at..at + 8 * count).is_some_and(|b| {
+        b.chunks_exact(8).all(|p| {
+            let word = |k: usize| u32::from_ne_bytes([p[k], p[k + 1], p[k + 2], p[k + 3]]);
+            (word(0) as usize) < limits[0] && (word(4) as usize) < limits[1]
+        })
+    })
 }
 
 impl<'a> Scene<'a> {
@@ -289,7 +308,8 @@ impl<'a> Scene<'a> {
     /// Replaces this scene's state with a checkpoint's. The scene must have
     /// been created with the same capacities (and a history length at least
     /// the checkpoint's). Errors, with the scene unchanged: `InvalidArgument`
-    /// for a wrong magic, a bad checksum or an inconsistent size,
+    /// for a wrong magic, a bad checksum, an inconsistent size or a pair that
+    /// names a disk or wall beyond the checkpoint's,
     /// `Unsupported` for another format version or byte order,
     /// `CapacityExceeded` for other capacities.
     pub fn restore_checkpoint(&mut self, bytes: &[u8]) -> Result<()> {
@@ -355,6 +375,15 @@ impl<'a> Scene<'a> {
         let flags = r.u64()?;
         let last = read_stats(&mut r)?;
         if body.len() - r.at != array_bytes(n, nw, np, nwp, hl) {
+            return Err(Status::InvalidArgument);
+        }
+        // Every pair names disks (and walls) the checkpoint holds: the
+        // checksum catches damage, not a checkpoint written wrong.
+        let pairs_at = r.at + n * PER_PARTICLE;
+        let wall_pairs_at = pairs_at + np * pair_bytes(hl) + nwp * (8 * hl + 16) + nw * V2;
+        if !indices_below(body, pairs_at, np, [n, n])
+            || !indices_below(body, wall_pairs_at, nwp, [n, nw])
+        {
             return Err(Status::InvalidArgument);
         }
         // Commit.
