@@ -12,7 +12,8 @@
 //! blocks, dem2d first in even pairs and LAMMPS first in odd ones (a linear
 //! drift then cancels in pairs of pairs). The ratio of each pair's
 //! particle-steps per second is one sample; the median and quartiles of the
-//! `K` samples are reported.
+//! `K` samples are reported, with the distribution-free 95 % interval of
+//! the median (for `K` of a few tens or more).
 //!
 //! Both engines continue their own trajectories, which part after a few
 //! hundred steps (as any two runs of a chaotic system do): the scenes stay
@@ -114,6 +115,20 @@ fn quartiles(v: &[f64]) -> (f64, f64, f64) {
     (median(&mut lo), median(&mut s), median(&mut hi))
 }
 
+/// The distribution-free 95 % interval of the median of `v`: its order
+/// statistics of ranks `floor(n/2 - 0.98 sqrt(n))` and `ceil(1 + n/2 +
+/// 0.98 sqrt(n))` (1-based, clamped to the sample), which cover the median
+/// of the distribution with probability about 0.95 whatever its shape.
+fn median_interval(v: &[f64]) -> (f64, f64) {
+    let mut s = v.to_vec();
+    s.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let n = s.len() as f64;
+    let half = 0.98 * n.sqrt();
+    let lo = (n / 2.0 - half).floor().max(1.0) as usize;
+    let hi = ((1.0 + n / 2.0 + half).ceil() as usize).min(s.len());
+    (s[lo - 1], s[hi - 1])
+}
+
 /// Runs the interleaved timing of every case and style; writes the medians
 /// to `out` and every block to `blocks`, and prints them.
 pub fn run(cases: &[Case], o: &Opts, out: &Path, blocks: &Path) {
@@ -124,7 +139,7 @@ pub fn run(cases: &[Case], o: &Opts, out: &Path, blocks: &Path) {
     );
     let mut csv = String::from(
         "scene,n,style,block_steps,dt,pairs,dem2d_pps_median,lammps_pps_median,\
-         ratio_q1,ratio_median,ratio_q3\n",
+         ratio_q1,ratio_median,ratio_q3,ratio_median_lo95,ratio_median_hi95\n",
     );
     println!(
         "\ninterleaved blocks, {pairs} pairs per scene and style \
@@ -186,10 +201,11 @@ pub fn run(cases: &[Case], o: &Opts, out: &Path, blocks: &Path) {
                 );
             }
             let (q1, rm, q3) = quartiles(&ratio);
+            let (lo, hi) = median_interval(&ratio);
             let (pd, pl) = (median(&mut ours), median(&mut theirs));
             writeln!(
                 csv,
-                "{},{},{},{b},{:e},{pairs},{pd:.4e},{pl:.4e},{q1:.3},{rm:.3},{q3:.3}",
+                "{},{},{},{b},{:e},{pairs},{pd:.4e},{pl:.4e},{q1:.3},{rm:.3},{q3:.3},{lo:.3},{hi:.3}",
                 c.kind.name(),
                 c.n,
                 style.name(),
@@ -197,8 +213,8 @@ pub fn run(cases: &[Case], o: &Opts, out: &Path, blocks: &Path) {
             )
             .unwrap();
             println!(
-                "{:>5} n={:>6} block={b:>5} vs {:<19}: ratio {rm:.2} (quartiles {q1:.2}-{q3:.2}); \
-                 medians dem2d {pd:.3e}, LAMMPS {pl:.3e}",
+                "{:>5} n={:>6} block={b:>5} vs {:<19}: ratio {rm:.2} (quartiles {q1:.2}-{q3:.2}, \
+                 95 % interval of the median {lo:.2}-{hi:.2}); medians dem2d {pd:.3e}, LAMMPS {pl:.3e}",
                 c.kind.name(),
                 c.n,
                 style.name()
