@@ -23,7 +23,7 @@ for rep in $(seq "${REPEATS:-2}"); do
         --interleave 9 --particle-steps 6e6 --skin "$a" --lammps-skin "$b" \
         --out "$work/cell.csv" >"$work/cell.log" 2>&1
       # The medians row: pairs and on (columns 6-11 of lammps_compare's CSV).
-      tail -n 1 "$work/cell.csv" | cut -d, -f6- | sed "s/^/$rep,$a,$b,/" >>"$out"
+      tail -n 1 "$work/cell.csv" | cut -d, -f6-11 | sed "s/^/$rep,$a,$b,/" >>"$out"
       tail -n 2 "$work/cell.log" | head -n 1
     done
   done
