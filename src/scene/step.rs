@@ -548,18 +548,11 @@ impl<'a> Scene<'a> {
                         kick: c_new_dt,
                     };
                     let mut ke = super::sweeps::KineticSums::default();
-                    use super::sweeps::local_kick_avx as lk_avx;
                     // SAFETY: `Four` comes from `Lanes::detect` finding AVX
                     // (directly, or through `Scene::set_lanes`, which
                     // checks it).
-                    let b = unsafe {
-                        match (keep_acc, stats) {
-                            (true, true) => lk_avx::<true, true>(lk, &mut ke),
-                            (true, false) => lk_avx::<true, false>(lk, &mut ke),
-                            (false, true) => lk_avx::<false, true>(lk, &mut ke),
-                            (false, false) => lk_avx::<false, false>(lk, &mut ke),
-                        }
-                    };
+                    let b =
+                        unsafe { super::sweeps::local_kick_avx(lk, &mut ke, (keep_acc, stats)) };
                     (v_max, a_max, check) = (b.v2_max, b.a2_max, b.probe);
                     (ke_t, ke_r) = (ke.translational, ke.rotational);
                 }

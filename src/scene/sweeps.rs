@@ -498,11 +498,35 @@ unsafe fn local_damped2(
 /// `STATS`, the squared undamped forces and the kinetic energies summed in
 /// disk order. Every slice is at least as long as `v`.
 ///
+/// `(acc, stats)` pick the compiled variant (`ACC`, `STATS`).
+///
 /// # Safety
 /// The processor has AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-pub(crate) unsafe fn local_kick_avx<const ACC: bool, const STATS: bool>(
+pub(crate) unsafe fn local_kick_avx(
+    k: LocalKick,
+    ke: &mut KineticSums,
+    (acc, stats): (bool, bool),
+) -> KickBounds {
+    // SAFETY: AVX is enabled here, as in the caller.
+    unsafe {
+        match (acc, stats) {
+            (true, true) => local_kick_four::<true, true>(k, ke),
+            (true, false) => local_kick_four::<true, false>(k, ke),
+            (false, true) => local_kick_four::<false, true>(k, ke),
+            (false, false) => local_kick_four::<false, false>(k, ke),
+        }
+    }
+}
+
+/// [`local_kick_avx`] for one pair of flags.
+///
+/// # Safety
+/// The processor has AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn local_kick_four<const ACC: bool, const STATS: bool>(
     k: LocalKick,
     ke: &mut KineticSums,
 ) -> KickBounds {
@@ -950,6 +974,20 @@ pub(crate) mod tests {
         (0..n).map(|k| Vec2::new(v[2 * k], v[2 * k + 1])).collect()
     }
 
+    /// Inverse masses in 1.5-2.5 and inverse inertias in 2.5-3.5 of `n`
+    /// disks.
+    fn inverse_masses(n: usize) -> (Vec<Real>, Vec<Real>) {
+        (
+            values(n, 3).iter().map(|x| 1.5 + x).collect(),
+            values(n, 4).iter().map(|x| 2.5 + x).collect(),
+        )
+    }
+
+    /// `1 / x` of each.
+    fn reciprocals(v: &[Real]) -> Vec<Real> {
+        v.iter().map(|x| 1.0 / x).collect()
+    }
+
     fn widths() -> Vec<bool> {
         let mut w = alloc::vec![false];
         if Lanes::detect() == Lanes::Four {
@@ -962,8 +1000,7 @@ pub(crate) mod tests {
     fn the_kick_gives_the_one_disk_loop_bits() {
         for n in [0, 1, 2, 7, 64] {
             let (f, t) = (vecs(n, 1), values(n, 2));
-            let im: Vec<Real> = values(n, 3).iter().map(|x| 1.5 + x).collect();
-            let ii: Vec<Real> = values(n, 4).iter().map(|x| 2.5 + x).collect();
+            let (im, ii) = inverse_masses(n);
             let c = 0.37;
             // The reference: one disk at a time, maxima as selects.
             let (mut v0, mut w0) = (vecs(n, 5), values(n, 6));
@@ -996,10 +1033,8 @@ pub(crate) mod tests {
         }
         for n in [0, 1, 2, 7, 64] {
             let (f, t) = (vecs(n, 1), values(n, 2));
-            let im: Vec<Real> = values(n, 3).iter().map(|x| 1.5 + x).collect();
-            let ii: Vec<Real> = values(n, 4).iter().map(|x| 2.5 + x).collect();
-            let mass: Vec<Real> = im.iter().map(|x| 1.0 / x).collect();
-            let inertia: Vec<Real> = ii.iter().map(|x| 1.0 / x).collect();
+            let (im, ii) = inverse_masses(n);
+            let (mass, inertia) = (reciprocals(&im), reciprocals(&ii));
             let c = 0.37;
             let (mut v0, mut w0) = (vecs(n, 5), values(n, 6));
             let mut mag0 = alloc::vec![0.0; n];
@@ -1051,10 +1086,8 @@ pub(crate) mod tests {
         }
         for n in [0, 1, 2, 7, 64] {
             let (f0, t0) = (vecs(n, 1), values(n, 2));
-            let im: Vec<Real> = values(n, 3).iter().map(|x| 1.5 + x).collect();
-            let ii: Vec<Real> = values(n, 4).iter().map(|x| 2.5 + x).collect();
-            let mass: Vec<Real> = im.iter().map(|x| 1.0 / x).collect();
-            let inertia: Vec<Real> = ii.iter().map(|x| 1.0 / x).collect();
+            let (im, ii) = inverse_masses(n);
+            let (mass, inertia) = (reciprocals(&im), reciprocals(&ii));
             let (acc, acc_w) = (vecs(n, 7), values(n, 8));
             let (mut v0, mut w0) = (vecs(n, 5), values(n, 6));
             for k in (0..n).step_by(3) {
@@ -1132,14 +1165,7 @@ pub(crate) mod tests {
                     kick: c,
                 };
                 // SAFETY: AVX was found above.
-                let b = unsafe {
-                    match (with_acc, stats) {
-                        (true, true) => local_kick_avx::<true, true>(lk, &mut ke),
-                        (true, false) => local_kick_avx::<true, false>(lk, &mut ke),
-                        (false, true) => local_kick_avx::<false, true>(lk, &mut ke),
-                        (false, false) => local_kick_avx::<false, false>(lk, &mut ke),
-                    }
-                };
+                let b = unsafe { local_kick_avx(lk, &mut ke, (with_acc, stats)) };
                 let bits = |x: &[Vec2]| -> Vec<u64> {
                     x.iter()
                         .flat_map(|a| [a.x.to_bits(), a.y.to_bits()])
@@ -1183,8 +1209,7 @@ pub(crate) mod tests {
     fn the_still_drift_gives_the_one_disk_loop_bits() {
         let n = 11;
         let (pre, dt) = (0.5 * 0.01, 0.01);
-        let im: Vec<Real> = values(n, 3).iter().map(|x| 1.5 + x).collect();
-        let ii: Vec<Real> = values(n, 4).iter().map(|x| 2.5 + x).collect();
+        let (im, ii) = inverse_masses(n);
         let (mut x, mut v, mut f) = (vecs(n, 7), vecs(n, 8), vecs(n, 9));
         let (mut th, mut w, mut t) = (values(n, 10), values(n, 11), values(n, 12));
         let src = Dynamic {
