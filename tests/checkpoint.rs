@@ -2,9 +2,11 @@
 
 mod common;
 use common::*;
+use dem2d::cell::Cell;
 use dem2d::geom::{Mat2, Real, Vec2};
 use dem2d::integrate::{Damping, Integrator};
-use dem2d::scene::Scene;
+use dem2d::scene::{Disk, Scene};
+use dem2d::wall::Wall;
 use dem2d::Status;
 
 /// A frictional, damped gas with random velocities, compressed by the cell.
@@ -168,4 +170,55 @@ fn a_checkpoint_whose_pairs_name_missing_disks_is_refused() {
     let mut b = busy(Integrator::VelocityVerlet);
     b.restore_checkpoint(&buf).unwrap();
     assert_eq!(snapshot(&b), snapshot(&a));
+}
+
+/// Disks settling on the floor of a box of four walls, so that the wall
+/// pairs (listed after the walls' totals) are in the checkpoint.
+fn walled() -> Scene<'static> {
+    let (w, hgt) = (8.0, 12.0);
+    let mut sc = scene(
+        40,
+        coulomb(1e4, 1e4, 0.4, 0.3),
+        Cell::open_box(0.0, 0.0, w, hgt),
+    );
+    let mut p = *sc.params();
+    p.skin = 0.05;
+    p.gravity = Vec2::new(0.0, -9.81);
+    sc.set_params(p).unwrap();
+    for (pt, n) in [
+        (Vec2::new(0.0, 0.0), Vec2::new(0.0, 1.0)),
+        (Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)),
+        (Vec2::new(w, 0.0), Vec2::new(-1.0, 0.0)),
+        (Vec2::new(0.0, hgt), Vec2::new(0.0, -1.0)),
+    ] {
+        sc.add_wall(Wall::new(pt, n).unwrap()).unwrap();
+    }
+    let mut rng = Rng(3);
+    for k in 0..40 {
+        let x = Vec2::new(0.6 + (k % 8) as Real * 0.95, 0.45 + (k / 8) as Real * 0.95);
+        sc.add_disk(&Disk::at_rest(x, 0.35 + 0.1 * rng.uniform(), 1.0))
+            .unwrap();
+    }
+    sc
+}
+
+#[test]
+fn a_checkpoint_with_walls_restores_and_continues_bit_for_bit() {
+    let mut a = walled();
+    let dt = 0.2 * a.critical_time_step();
+    for _ in 0..200 {
+        a.step(dt).unwrap();
+    }
+    assert!(a.last_stats().wall_contacts > 0, "the floor carries disks");
+    let mut buf = vec![0u8; a.checkpoint_size()];
+    a.write_checkpoint(&mut buf).unwrap();
+    let mut b = walled();
+    b.restore_checkpoint(&buf).unwrap();
+    assert_eq!(snapshot(&b), snapshot(&a));
+    for _ in 0..50 {
+        a.step(dt).unwrap();
+        b.step(dt).unwrap();
+    }
+    assert_eq!(snapshot(&b), snapshot(&a));
+    assert_eq!(b.wall_forces(), a.wall_forces());
 }

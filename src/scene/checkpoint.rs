@@ -183,26 +183,32 @@ fn read_stats(r: &mut Source) -> Result<StepStats> {
     })
 }
 
-/// Bytes of the arrays `write_state` writes, for the given counts (kept
-/// next to it: a new array goes into both).
+const V2: usize = core::mem::size_of::<Vec2>();
 /// Bytes per particle of the state arrays before the pair list (the
 /// dynamic and the static ones), and of the scratch arrays after the walls.
 const PER_PARTICLE: usize = 3 * V2 + 3 * 8 + 5 * 8 + 4 + V2;
 const PER_PARTICLE_SCRATCH: usize = V2 + 8;
-const V2: usize = core::mem::size_of::<Vec2>();
-
-fn array_bytes(n: usize, nw: usize, np: usize, nwp: usize, hl: usize) -> usize {
-    let wall = core::mem::size_of::<crate::wall::Wall>();
-    n * (PER_PARTICLE + PER_PARTICLE_SCRATCH)
-        + np * pair_bytes(hl)
-        + nwp * (8 * hl + 16 + 8)
-        + nw * (2 * V2 + wall)
-}
 
 /// Bytes per listed pair: the pair, its shift and constant, its histories
 /// and its force.
 fn pair_bytes(hl: usize) -> usize {
     8 + 8 + 8 + 8 * hl + 16
+}
+
+/// Bytes per wall pair of its histories and force (the pairs themselves
+/// come after the walls' totals).
+fn wall_pair_value_bytes(hl: usize) -> usize {
+    8 * hl + 16
+}
+
+/// Bytes of the arrays `write_state` writes, for the given counts (kept
+/// next to it: a new array goes into both).
+fn array_bytes(n: usize, nw: usize, np: usize, nwp: usize, hl: usize) -> usize {
+    let wall = core::mem::size_of::<crate::wall::Wall>();
+    n * (PER_PARTICLE + PER_PARTICLE_SCRATCH)
+        + np * pair_bytes(hl)
+        + nwp * (wall_pair_value_bytes(hl) + 8)
+        + nw * (2 * V2 + wall)
 }
 
 /// Whether the `count` index pairs (two `u32` each) at `at` in `body` are
@@ -380,7 +386,8 @@ impl<'a> Scene<'a> {
         // Every pair names disks (and walls) the checkpoint holds: the
         // checksum catches damage, not a checkpoint written wrong.
         let pairs_at = r.at + n * PER_PARTICLE;
-        let wall_pairs_at = pairs_at + np * pair_bytes(hl) + nwp * (8 * hl + 16) + nw * V2;
+        let wall_pairs_at =
+            pairs_at + np * pair_bytes(hl) + nwp * wall_pair_value_bytes(hl) + nw * V2;
         if !indices_below(body, pairs_at, np, [n, n])
             || !indices_below(body, wall_pairs_at, nwp, [n, nw])
         {
