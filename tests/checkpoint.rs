@@ -2,11 +2,9 @@
 
 mod common;
 use common::*;
-use dem2d::cell::Cell;
 use dem2d::geom::{Mat2, Real, Vec2};
 use dem2d::integrate::{Damping, Integrator};
 use dem2d::scene::{Disk, Scene};
-use dem2d::wall::Wall;
 use dem2d::Status;
 
 /// A frictional, damped gas with random velocities, compressed by the cell.
@@ -175,24 +173,7 @@ fn a_checkpoint_whose_pairs_name_missing_disks_is_refused() {
 /// Disks settling on the floor of a box of four walls, so that the wall
 /// pairs (listed after the walls' totals) are in the checkpoint.
 fn walled() -> Scene<'static> {
-    let (w, hgt) = (8.0, 12.0);
-    let mut sc = scene(
-        40,
-        coulomb(1e4, 1e4, 0.4, 0.3),
-        Cell::open_box(0.0, 0.0, w, hgt),
-    );
-    let mut p = *sc.params();
-    p.skin = 0.05;
-    p.gravity = Vec2::new(0.0, -9.81);
-    sc.set_params(p).unwrap();
-    for (pt, n) in [
-        (Vec2::new(0.0, 0.0), Vec2::new(0.0, 1.0)),
-        (Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)),
-        (Vec2::new(w, 0.0), Vec2::new(-1.0, 0.0)),
-        (Vec2::new(0.0, hgt), Vec2::new(0.0, -1.0)),
-    ] {
-        sc.add_wall(Wall::new(pt, n).unwrap()).unwrap();
-    }
+    let mut sc = walled_box(40, coulomb(1e4, 1e4, 0.4, 0.3), 8.0, 12.0);
     let mut rng = Rng(3);
     for k in 0..40 {
         let x = Vec2::new(0.6 + (k % 8) as Real * 0.95, 0.45 + (k / 8) as Real * 0.95);

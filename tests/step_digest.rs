@@ -15,11 +15,9 @@
 
 mod common;
 use common::*;
-use dem2d::cell::Cell;
 use dem2d::geom::{Mat2, Real, Vec2};
 use dem2d::integrate::Integrator;
 use dem2d::scene::{Disk, Scene};
-use dem2d::wall::Wall;
 
 /// FNV-1a over 64-bit words.
 struct Fnv(u64);
@@ -219,24 +217,7 @@ fn integrators_with_viscous_damping() {
 /// Disks settling under gravity in an open box with four walls.
 #[test]
 fn disks_between_walls() {
-    let (w, hgt) = (12.0, 30.0);
-    let mut sc = scene(
-        150,
-        coulomb(1.0e4, 1.0e4, 0.4, 0.3),
-        Cell::open_box(0.0, 0.0, w, hgt),
-    );
-    let mut p = *sc.params();
-    p.skin = 0.05;
-    p.gravity = Vec2::new(0.0, -9.81);
-    sc.set_params(p).unwrap();
-    for (pt, n) in [
-        (Vec2::new(0.0, 0.0), Vec2::new(0.0, 1.0)),
-        (Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)),
-        (Vec2::new(w, 0.0), Vec2::new(-1.0, 0.0)),
-        (Vec2::new(0.0, hgt), Vec2::new(0.0, -1.0)),
-    ] {
-        sc.add_wall(Wall::new(pt, n).unwrap()).unwrap();
-    }
+    let mut sc = walled_box(150, coulomb(1.0e4, 1.0e4, 0.4, 0.3), 12.0, 30.0);
     let mut rng = Rng(17);
     for k in 0..150 {
         let x = Vec2::new(1.0 + (k % 10) as Real * 1.1, 1.0 + (k / 10) as Real * 1.1);

@@ -32,6 +32,27 @@ pub fn scene(n: usize, model: ContactModel, cell: Cell) -> Scene<'static> {
     Scene::new(Capacities::for_particles(n), StepParams::new(model), cell).unwrap()
 }
 
+/// A `w` x `hgt` open box with room for `n` disks, closed by four planar
+/// walls (floor, left, right, lid, in that order), with gravity -9.81 along
+/// y and a skin of 0.05; no disks yet.
+pub fn walled_box(n: usize, model: ContactModel, w: Real, hgt: Real) -> Scene<'static> {
+    let mut sc = scene(n, model, Cell::open_box(0.0, 0.0, w, hgt));
+    let mut p = *sc.params();
+    p.skin = 0.05;
+    p.gravity = Vec2::new(0.0, -9.81);
+    sc.set_params(p).unwrap();
+    for (pt, nrm) in [
+        (Vec2::new(0.0, 0.0), Vec2::new(0.0, 1.0)),
+        (Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)),
+        (Vec2::new(w, 0.0), Vec2::new(-1.0, 0.0)),
+        (Vec2::new(0.0, hgt), Vec2::new(0.0, -1.0)),
+    ] {
+        sc.add_wall(dem2d::wall::Wall::new(pt, nrm).unwrap())
+            .unwrap();
+    }
+    sc
+}
+
 /// A small deterministic generator (xorshift64*), so tests need no crate.
 pub struct Rng(pub u64);
 
