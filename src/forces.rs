@@ -486,10 +486,12 @@ fn pair_loop<
     Ok(st)
 }
 
-/// Contact forces between disks and planar walls. `pairs[p] = [i, w]`
-/// (particle, wall); the wall plays the part of `i` in the sign conventions
-/// (the normal points from the wall into the disk, the disk is `j`). The
-/// force each wall receives is added into `wall_force`.
+/// Contact forces between disks and walls (lines or segments with their end
+/// points, [`Wall::contact`]). `pairs[p] = [i, w]` (particle, wall); the
+/// wall plays the part of `i` in the sign conventions (the normal points
+/// from the wall into the disk, the disk is `j`), and its velocity is the
+/// wall's at the contact. The force each wall receives is added into
+/// `wall_force`.
 #[allow(clippy::too_many_arguments)]
 pub fn wall_forces<L: ContactLaw>(
     law: &L,
@@ -509,7 +511,8 @@ pub fn wall_forces<L: ContactLaw>(
         let i = pair[0] as usize;
         let w = &walls[pair[1] as usize];
         let r = b.radius[i];
-        let d = w.distance(b.x[i]);
+        let wc = w.contact(b.x[i]);
+        let d = wc.distance;
         let hp = &mut hist[p * hl..(p + 1) * hl];
         if d >= r {
             hp.fill(0.0);
@@ -524,11 +527,11 @@ pub fn wall_forces<L: ContactLaw>(
         if ratio > st.max_overlap_ratio {
             st.max_overlap_ratio = ratio;
         }
-        let nrm = w.normal;
+        let nrm = wc.normal;
         let tan = Vec2::new(-nrm.y, nrm.x);
         let rho = r - 0.5 * delta;
         // The disk is `j`; its contact point is at -rho n from its centre.
-        let dv = b.v[i] - w.velocity;
+        let dv = b.v[i] - w.velocity_at(&wc);
         let mut dve = dv;
         if fr.eval_weight != 0.0 {
             dve += b.v_eval[i] * fr.eval_weight;

@@ -188,7 +188,8 @@ pub fn find_pair(pairs: &[[u32; 2]], i: u32, j: u32) -> Option<usize> {
     pairs.binary_search(&[i, j]).ok()
 }
 
-/// Builds the disk-wall pair list: disks within `r + skin` of a wall.
+/// Builds the disk-wall pair list: disks within `r + skin` of a wall (of
+/// its nearest point, [`Wall::contact`]).
 pub fn build_wall_pairs(
     walls: &[Wall],
     x: &[Vec2],
@@ -199,7 +200,7 @@ pub fn build_wall_pairs(
     let mut np = 0;
     for (k, (p, r)) in x.iter().zip(radius).enumerate() {
         for (w, wall) in walls.iter().enumerate() {
-            if wall.distance(*p) < r + skin {
+            if wall.contact(*p).distance < r + skin {
                 if np == pairs.len() {
                     return Err(Status::CapacityExceeded);
                 }

@@ -98,17 +98,6 @@ fn undamped_contact_duration_and_elastic_rebound() {
     assert!((e - 1.0).abs() < 5e-3, "e = {e}");
 }
 
-/// Restitution of the clipped spring-dashpot (see the module docs).
-fn clipped_restitution(zeta: Real) -> Real {
-    if zeta == 0.0 {
-        return 1.0;
-    }
-    let s = (1.0 - zeta * zeta).sqrt();
-    let phase = PI - (2.0 * zeta * s).atan2(1.0 - 2.0 * zeta * zeta);
-    let wt = phase / s; // w t_f
-    ((-zeta * wt).exp() * (phase.cos() - zeta / s * phase.sin())).abs()
-}
-
 /// The dashpot force jumps from 0 to `cn v0` when the disks touch. A fixed
 /// step meets that jump at a random phase within the step: velocity Verlet
 /// applies the force of a step over `[t_n - dt/2, t_n + dt/2]`, so the

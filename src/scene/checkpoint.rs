@@ -1,7 +1,8 @@
 //! Checkpoints: the whole committed state of a scene as bytes, read back
 //! bit for bit.
 //!
-//! Layout (version 1): the magic `DEM2DCK1`, the format version, an
+//! Layout (version 2; version 1 held a wall's reference as a point, before
+//! walls could be segments): the magic `DEM2DCK1`, the format version, an
 //! endianness marker, the capacities, the counts (particles, walls, pairs,
 //! wall pairs, history length), then the parameters, the cell, the scalars
 //! of the step and every committed array in storage order, and last an
@@ -22,7 +23,7 @@ use crate::status::{Result, Status};
 /// First bytes of every checkpoint.
 pub const CHECKPOINT_MAGIC: [u8; 8] = *b"DEM2DCK1";
 /// Format version written by this build.
-pub const CHECKPOINT_VERSION: u32 = 1;
+pub const CHECKPOINT_VERSION: u32 = 2;
 const ENDIAN: u32 = 0x0102_0304;
 const HEADER: usize = 8 + 4 + 4 + 5 * 8 + 5 * 8;
 
@@ -208,7 +209,7 @@ fn array_bytes(n: usize, nw: usize, np: usize, nwp: usize, hl: usize) -> usize {
     n * (PER_PARTICLE + PER_PARTICLE_SCRATCH)
         + np * pair_bytes(hl)
         + nwp * (wall_pair_value_bytes(hl) + 8)
-        + nw * (2 * V2 + wall)
+        + nw * (V2 + 2 * wall)
 }
 
 /// Whether the `count` index pairs (two `u32` each) at `at` in `body` are

@@ -52,7 +52,7 @@ impl<'a> Scene<'a> {
         for (p, pair) in self.s.wpairs.pairs[..self.s.wpairs.len].iter().enumerate() {
             let i = pair[0] as usize;
             let w = &self.s.walls[pair[1] as usize];
-            let delta = self.s.stat.radius[i] - w.distance(self.s.cur.x[i]);
+            let delta = self.s.stat.radius[i] - w.contact(self.s.cur.x[i]).distance;
             if delta > 0.0 {
                 e += self
                     .params
@@ -144,8 +144,9 @@ impl<'a> Scene<'a> {
             .filter_map(|p| {
                 let i = p[0] as usize;
                 let w = &walls[p[1] as usize];
-                let delta = r[i] - w.distance(x[i]);
-                (delta > 0.0).then(|| (i, None, -w.normal, r[i] - 0.5 * delta, 0.0))
+                let c = w.contact(x[i]);
+                let delta = r[i] - c.distance;
+                (delta > 0.0).then(|| (i, None, -c.normal, r[i] - 0.5 * delta, 0.0))
             });
         let w2 = gershgorin_omega_squared(
             kn,

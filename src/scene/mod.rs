@@ -31,11 +31,13 @@ mod measure;
 mod moduli;
 mod step;
 mod sweeps;
+mod walls;
 
 pub use checkpoint::{checkpoint_checksum, CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
 pub use config::{Capacities, ContactModel, StepParams};
 pub use measure::Momentum;
 pub use step::{RunError, RunStats, StepStats};
+pub use walls::WallTouch;
 
 use crate::arena::Arena;
 use crate::cell::Cell;
@@ -124,7 +126,7 @@ struct Storage<'a> {
     wpairs_nxt: WallPairs<'a>,
     walls: &'a mut [Wall],
     walls_nxt: &'a mut [Wall],
-    wall_ref: &'a mut [Vec2],
+    wall_ref: &'a mut [Wall],
     scratch: Scratch<'a>,
 }
 
@@ -372,40 +374,6 @@ impl<'a> Scene<'a> {
         self.r_max = self.r_max.max(d.radius);
         self.invalidate();
         Ok(k as u32)
-    }
-
-    /// Adds a planar wall; returns its index.
-    pub fn add_wall(&mut self, w: Wall) -> Result<usize> {
-        let w = w.validated()?;
-        if self.n_walls == self.caps.walls {
-            return Err(Status::CapacityExceeded);
-        }
-        self.s.walls[self.n_walls] = w;
-        self.n_walls += 1;
-        self.invalidate();
-        Ok(self.n_walls - 1)
-    }
-
-    /// The walls.
-    pub fn walls(&self) -> &[Wall] {
-        &self.s.walls[..self.n_walls]
-    }
-
-    /// Sets a wall's velocity (length / time).
-    pub fn set_wall_velocity(&mut self, w: usize, v: Vec2) -> Result<()> {
-        if w >= self.n_walls {
-            return Err(Status::IndexOutOfRange);
-        }
-        if !(v.x.is_finite() && v.y.is_finite()) {
-            return Err(Status::NonFiniteInput);
-        }
-        self.s.walls[w].velocity = v;
-        Ok(())
-    }
-
-    /// Net contact force the disks exert on each wall in the last step.
-    pub fn wall_forces(&self) -> &[Vec2] {
-        &self.s.vals.wall_total[..self.n_walls]
     }
 
     fn invalidate(&mut self) {

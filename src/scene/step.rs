@@ -6,7 +6,7 @@ use super::{Dynamic, Scene};
 use crate::cell::BinGrid;
 use crate::contact::{ContactLaw, Elastic};
 use crate::forces::{pair_forces_listed, wall_forces, Bodies, ForceStats, Frame};
-use crate::geom::{inverse, norm, singular_values, Mat2, Real, Vec2};
+use crate::geom::{inverse, singular_values, Mat2, Real, Vec2};
 use crate::integrate::Damping;
 use crate::neighbor::{
     build_pairs, build_wall_pairs, list_still_valid, skin_for_step, sort_by_bin,
@@ -174,10 +174,9 @@ impl<'a> Scene<'a> {
         let nw = self.n_walls;
         let mut vw_max: Real = 0.0;
         for w in 0..nw {
-            let mut wall = self.s.walls[w];
-            vw_max = vw_max.max(norm(wall.velocity));
-            wall.point += wall.velocity * dt;
-            self.s.walls_nxt[w] = wall;
+            let wall = self.s.walls[w];
+            vw_max = vw_max.max(wall.speed_bound());
+            self.s.walls_nxt[w] = wall.advanced(dt)?;
         }
         // This step's own bounds on the particles' displacement beyond the
         // affine map and on the walls'.
@@ -659,11 +658,11 @@ impl<'a> Scene<'a> {
         let mut wall_shift: Real = 0.0;
         if rebuild {
             for w in 0..nw {
-                self.s.wall_ref[w] = self.s.walls[w].point;
+                self.s.wall_ref[w] = self.s.walls[w];
             }
         }
         for w in 0..nw {
-            wall_shift = wall_shift.max(norm(self.s.walls_nxt[w].point - self.s.wall_ref[w]));
+            wall_shift = wall_shift.max(self.s.walls_nxt[w].shift_from(&self.s.wall_ref[w]));
         }
         let s = &mut self.s;
         core::mem::swap(&mut s.cur, &mut s.nxt);

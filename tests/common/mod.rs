@@ -198,3 +198,19 @@ pub fn snapshot(sc: &Scene) -> Snapshot {
         time: sc.time(),
     }
 }
+
+/// Restitution of the clipped linear spring-dashpot of damping ratio
+/// `zeta` (no tension): the contact ends when `kn delta + cn delta' = 0`,
+/// at `wd t_f = pi - atan2(2 zeta sqrt(1 - zeta^2), 1 - 2 zeta^2)`, and the
+/// bodies part with the relative velocity of that instant (derivation in
+/// `tests/two_disk.rs`).
+pub fn clipped_restitution(zeta: Real) -> Real {
+    if zeta == 0.0 {
+        return 1.0;
+    }
+    let pi = std::f64::consts::PI;
+    let s = (1.0 - zeta * zeta).sqrt();
+    let phase = pi - (2.0 * zeta * s).atan2(1.0 - 2.0 * zeta * zeta);
+    let wt = phase / s; // w t_f
+    ((-zeta * wt).exp() * (phase.cos() - zeta / s * phase.sin())).abs()
+}
