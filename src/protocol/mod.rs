@@ -1,7 +1,9 @@
-//! Loading protocols of the seeds' experiments: sample preparation
+//! Loading protocols of the papers' experiments: sample preparation
 //! (polydisperse sizes, placement without overlap), isotropic compaction to
-//! a pressure or a void ratio, and quasi-static biaxial compression at
-//! constant lateral stress with a stress servo. Everything works on a
+//! a pressure or a void ratio, quasi-static biaxial compression at
+//! constant lateral stress with a stress servo (the Kuhn papers), and the
+//! walled specimen of Li et al. (deposition, trimming by a polygon,
+//! consolidation and shearing at constant mean pressure, [`walled`]). Everything works on a
 //! [`crate::scene::Scene`] through its public interface, allocates nothing
 //! and is deterministic for a given seed.
 
@@ -11,6 +13,7 @@ pub mod placement;
 pub mod rng;
 pub mod servo;
 pub mod sizes;
+pub mod walled;
 
 pub use biaxial::{Biaxial, BiaxialRun, IncrementRecord};
 pub use compaction::{

@@ -14,7 +14,7 @@ pub struct Capacities {
     /// Largest number of listed pairs (contacts plus near misses within the
     /// skin).
     pub pairs: usize,
-    /// Largest number of planar walls.
+    /// Largest number of walls (lines and segments).
     pub walls: usize,
     /// Largest number of listed disk-wall pairs.
     pub wall_pairs: usize,

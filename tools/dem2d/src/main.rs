@@ -16,6 +16,9 @@ mod output;
 mod scene_file;
 mod snapshot;
 mod study;
+mod walled;
+mod walled_charts;
+mod walled_file;
 
 use experiment::{Loading, Observer};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -24,20 +27,28 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+use walled_file::WalledFile;
 
 const USAGE: &str = "usage:
-  dem2d run [SCENE.toml] [--quick] [--out DIR] [--force] [--quiet]
-            [--checkpoint-every N] [--stop-after K]
-      Prepares, compacts and compresses the sample of the scene file (the
-      seeds' 4008-disk scene by default; --quick: 1000 disks) and writes the
-      series, snapshots, charts, maps and VTK files into the output folder.
+  dem2d run [SCENE.toml] [--kind biaxial|walled] [--quick] [--out DIR]
+            [--force] [--quiet] [--checkpoint-every N] [--stop-after K]
+      Runs the experiment of the scene file, or of the built-in scene of
+      --kind (default biaxial; --quick: a reduced one):
+      biaxial: the Kuhn papers' periodic 4008-disk sample, compacted and
+        compressed at constant lateral stress (--quick: 1000 disks); writes
+        the series, snapshots, charts, maps and VTK files;
+      walled: Li et al.'s specimen, deposited under gravity, trimmed by a
+        hexagon (a dodecagon above mu = 1), consolidated to 1000 kPa and
+        sheared at constant mean pressure to eps_q = 20 % (--quick: about
+        400 disks to 5 %); writes series.csv, response.svg, the force
+        chains before and after, summary.txt.
       An existing output folder is only reused with --force. A checkpoint
       (DIR/checkpoint.bin) is written every N increments (default 100; 0:
       never); --stop-after K stops after increment K with a checkpoint.
   dem2d run --resume DIR [--stop-after K] [--quiet]
       Continues the run in DIR from its checkpoint, bit for bit as if it had
       not stopped.
-  dem2d scene [--quick]
+  dem2d scene [--kind biaxial|walled] [--quick]
       Prints the default scene file (every field, with its default).
   dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG] [--force]
       Void cells of a LAMMPS or LIGGGHTS dump (columns id, x y or xs ys,
@@ -122,6 +133,7 @@ fn real_main(args: &[String]) -> Result<(), String> {
     let mut every: u64 = 100;
     let mut stop_after: Option<u64> = None;
     let mut resume: Option<PathBuf> = None;
+    let mut kind: Option<String> = None;
     let count = |v: Option<&String>, what: &str| -> Result<u64, String> {
         let v = v.ok_or(format!("{what} needs a count"))?;
         v.parse().map_err(|_| format!("{what} {v}: not a count"))
@@ -136,6 +148,7 @@ fn real_main(args: &[String]) -> Result<(), String> {
                 let v = it.next().ok_or("--beta needs an angle in degrees")?;
                 beta = Some(v.parse().map_err(|_| format!("--beta {v}: not a number"))?);
             }
+            "--kind" => kind = Some(it.next().ok_or("--kind needs biaxial or walled")?.clone()),
             "--quick" => quick = true,
             "--force" => force = true,
             "--quiet" => quiet = true,
@@ -162,13 +175,52 @@ fn real_main(args: &[String]) -> Result<(), String> {
         return Err(format!("more than one scene file\n{USAGE}"));
     }
     let file = files.pop();
-    let mut sf = match &file {
-        Some(f) => {
-            let text = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
-            SceneFile::parse(&text).map_err(|e| format!("{}: {e}", f.display()))?
+    if file.is_some() && kind.is_some() {
+        return Err("--kind chooses a built-in scene; a scene file names its own kind".into());
+    }
+    let text = match &file {
+        Some(f) => Some(std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?),
+        None => None,
+    };
+    let kind = match (&text, kind) {
+        (Some(t), _) => scene_kind(t)
+            .map_err(|e| format!("{}: {e}", file.as_ref().expect("a file").display()))?,
+        (None, Some(k)) => k,
+        (None, None) => "biaxial".into(),
+    };
+    if kind == "walled" {
+        if file.is_some() && quick {
+            return Err("--quick replaces the scene file; give one or the other".into());
         }
-        None if quick => SceneFile::quick(),
-        None => SceneFile::default(),
+        let mut wf = match &text {
+            Some(t) => WalledFile::parse(t)
+                .map_err(|e| format!("{}: {e}", file.as_ref().expect("a file").display()))?,
+            None if quick => WalledFile::quick(),
+            None => WalledFile::default(),
+        };
+        return match cmd {
+            "run" => {
+                if let Some(o) = out {
+                    wf.output = o.display().to_string();
+                }
+                run_walled(&wf, force, quiet)
+            }
+            "scene" => {
+                print!("{}", wf.to_toml());
+                Ok(())
+            }
+            other => Err(format!("unknown command {other}\n{USAGE}")),
+        };
+    }
+    if kind != "biaxial" {
+        return Err(format!("unknown scene kind {kind:?}: biaxial or walled"));
+    }
+    let mut sf = match (&file, &text) {
+        (Some(f), Some(text)) => {
+            SceneFile::parse(text).map_err(|e| format!("{}: {e}", f.display()))?
+        }
+        _ if quick => SceneFile::quick(),
+        _ => SceneFile::default(),
     };
     if file.is_some() && quick {
         return Err("--quick replaces the scene file; give one or the other".into());
@@ -558,4 +610,64 @@ fn summary(sf: &SceneFile, o: &Loading, wall: f64) -> String {
     }
     let _ = writeln!(s, "{} steps in {:.1} s", o.steps, wall);
     s
+}
+
+/// The `kind` of a scene file's text: `biaxial` when it names none.
+fn scene_kind(text: &str) -> Result<String, String> {
+    let v: toml::Value = toml::from_str(text).map_err(|e| format!("scene file: {e}"))?;
+    match v.get("kind") {
+        None => Ok("biaxial".into()),
+        Some(toml::Value::String(k)) if k == "walled" => Ok(k.clone()),
+        Some(k) => Err(format!(
+            "scene file: kind = {k}: must be \"walled\" (or absent for the biaxial scene)"
+        )),
+    }
+}
+
+fn run_walled(wf: &WalledFile, force: bool, quiet: bool) -> Result<(), String> {
+    let dir = PathBuf::from(&wf.output);
+    prepare_output(&dir, force)?;
+    let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
+    output::write(&dir, "scene.toml", &wf.to_toml()).map_err(io)?;
+    let t0 = Instant::now();
+    if !quiet {
+        println!(
+            "dem2d {}: walled specimen of Li et al., mu = {}, {}-gon of {:.3e} m^2, output in {}",
+            env!("CARGO_PKG_VERSION"),
+            wf.contact.mu,
+            wf.sides(),
+            wf.specimen.area,
+            dir.display()
+        );
+    }
+    let mut bar = Bar {
+        bar: None,
+        quiet,
+        t0,
+    };
+    let o = walled::run(wf, &mut bar)?;
+    let wall = t0.elapsed().as_secs_f64();
+    output::write(&dir, "series.csv", &walled::series_csv(&o)).map_err(io)?;
+    let label = format!("mu = {}", wf.contact.mu);
+    walled_charts::response(&[(label, &o)], &dir.join("response.svg"))?;
+    walled_charts::force_chains(
+        &o.networks[0],
+        &format!("Contact forces before shearing, mu = {}", wf.contact.mu),
+        &dir.join("force_chains_initial.svg"),
+    )?;
+    walled_charts::force_chains(
+        &o.networks[1],
+        &format!(
+            "Contact forces at eps_q = {:.1} %, mu = {}",
+            100.0 * o.series.last().map(|r| r.eps_q).unwrap_or(0.0),
+            wf.contact.mu
+        ),
+        &dir.join("force_chains_final.svg"),
+    )?;
+    let summary = walled::summary(wf, &o, wall);
+    output::write(&dir, "summary.txt", &summary).map_err(io)?;
+    if !quiet {
+        print!("{summary}");
+    }
+    Ok(())
 }

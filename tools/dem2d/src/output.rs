@@ -243,3 +243,11 @@ pub fn particles_vtk(a: &Analysis) -> String {
 pub fn write(dir: &Path, name: &str, text: &str) -> io::Result<()> {
     std::fs::write(dir.join(name), text)
 }
+
+/// Writes `text` to `path` through a temporary file beside it and a
+/// rename, so that a failed write never leaves a truncated file.
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}

@@ -280,3 +280,76 @@ fn a_resumed_run_matches_an_uninterrupted_one_bit_for_bit() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("checksum"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+const TINY_WALLED: &str = r#"
+kind = "walled"
+seed = 4
+[specimen]
+area = 4e-6
+[shearing]
+increment = 5e-4
+final_strain = 0.01
+"#;
+
+#[test]
+fn a_tiny_walled_specimen_runs_end_to_end() {
+    let dir = tmp("walled");
+    let scene = dir.join("walled.toml");
+    std::fs::write(&scene, TINY_WALLED).unwrap();
+    let out = dir.join("out");
+    let o = run_scene(&scene, &out, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (head, rows) = csv(&out.join("series.csv"));
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let (eq, p, conv) = (col("eps_q"), col("p"), col("converged"));
+    assert!(rows.len() > 5);
+    assert_eq!(rows[0][eq], 0.0);
+    assert!(rows.last().unwrap()[eq] >= 0.01);
+    for r in &rows[1..] {
+        // Every increment ends in equilibrium, p within 1 % of 1000 kPa.
+        assert_eq!(r[conv], 1.0);
+        assert!((r[p] - 1e6).abs() <= 1e4, "p = {}", r[p]);
+    }
+    for f in [
+        "summary.txt",
+        "response.svg",
+        "force_chains_initial.svg",
+        "force_chains_final.svg",
+        "scene.toml",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    // The scene it wrote runs again as it is.
+    let again = dem2d()
+        .args(["scene", out.join("scene.toml").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    assert!(String::from_utf8_lossy(&again.stdout).contains("kind = \"walled\""));
+}
+
+#[test]
+fn walled_scene_errors_name_the_field_and_write_nothing() {
+    let dir = tmp("walled-bad");
+    for (text, field) in [
+        (
+            "kind = \"walled\"\n[specimen]\nsides = 2\n",
+            "specimen.sides",
+        ),
+        (
+            "kind = \"walled\"\n[consolidation]\npressure = -1.0\n",
+            "consolidation.pressure",
+        ),
+        ("kind = \"walled\"\n[specimen]\nsidez = 6\n", "sidez"),
+        ("kind = \"walls\"\n", "kind"),
+    ] {
+        let scene = dir.join("bad.toml");
+        std::fs::write(&scene, text).unwrap();
+        let out = dir.join("out");
+        let o = run_scene(&scene, &out, &[]);
+        assert!(!o.status.success());
+        let msg = String::from_utf8_lossy(&o.stderr);
+        assert!(msg.contains(field), "{text}: {msg}");
+        assert!(!out.exists(), "{text}: wrote {}", out.display());
+    }
+}

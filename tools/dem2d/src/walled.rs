@@ -1,0 +1,529 @@
+//! The walled-specimen experiment of Li et al. end to end: deposition under
+//! gravity, trimming by the polygon, consolidation to p_c and shearing at
+//! constant mean pressure, through the kernel's `protocol::walled`.
+
+use crate::experiment::Observer;
+use crate::walled_file::WalledFile;
+use dem2d::cell::Cell;
+use dem2d::contact::LinearCoulomb;
+use dem2d::geom::{Real, Vec2};
+use dem2d::integrate::Damping;
+use dem2d::protocol::walled::{
+    consolidate, deposit, disk_inside, place_in_rectangle, rectangle_grid, regular_polygon,
+    uniform_diameters, Consolidation, Settling, ShearRecord, ShearRun, Shearing, Specimen,
+    WallReport, MAX_SIDES,
+};
+use dem2d::protocol::{Equilibrium, Servo};
+use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
+use dem2d::wall::Wall;
+use std::time::Instant;
+
+fn err(what: &str) -> impl Fn(dem2d::Status) -> String + '_ {
+    move |e| format!("{what}: {}", e.as_str())
+}
+
+/// A picture of the force network: disk centres, radii, contacts with
+/// their normal force, and the walls.
+pub struct Network {
+    /// Disk centres (m).
+    pub x: Vec<Vec2>,
+    /// Radii (m).
+    pub r: Vec<Real>,
+    /// Disk-disk contacts `(i, j, normal force)`.
+    pub contacts: Vec<(usize, usize, Real)>,
+    /// Wall contacts `(disk, contact point, normal force)`.
+    pub wall_contacts: Vec<(usize, Vec2, Real)>,
+    /// The polygon's vertices.
+    pub polygon: Vec<Vec2>,
+}
+
+impl Network {
+    fn capture(scene: &Scene, spec: &Specimen) -> Network {
+        let (pairs, _) = scene.pairs();
+        let contacts = pairs
+            .iter()
+            .zip(scene.pair_forces())
+            .filter(|(_, f)| f[0] > 0.0)
+            .map(|(p, f)| (p[0] as usize, p[1] as usize, f[0]))
+            .collect();
+        let wall_contacts = scene
+            .wall_touches()
+            .map(|t| (t.disk, t.point, t.force.dot(&t.normal)))
+            .collect();
+        let mut v = [Vec2::zeros(); MAX_SIDES];
+        spec.vertices(scene, &mut v);
+        Network {
+            x: scene.positions().to_vec(),
+            r: scene.radii().to_vec(),
+            contacts,
+            wall_contacts,
+            polygon: v[..spec.sides].to_vec(),
+        }
+    }
+}
+
+/// What a walled run produced.
+pub struct WalledOutcome {
+    /// Disks deposited.
+    pub deposited: usize,
+    /// How the deposition ended.
+    pub deposition: dem2d::protocol::walled::SettleReport,
+    /// Disks kept by the trim.
+    pub kept: usize,
+    /// Sides of the polygon.
+    pub sides: usize,
+    /// How the consolidation ended.
+    pub consolidation: WallReport,
+    /// Void ratio before shearing.
+    pub void_ratio: Real,
+    /// Coordination before shearing.
+    pub coordination: Real,
+    /// The shearing records, from the consolidated state (row 0).
+    pub series: Vec<ShearRecord>,
+    /// Time step (s) and the pair critical step it is a fraction of.
+    pub dt: (Real, Real),
+    /// Wall-clock seconds of deposition, consolidation and shearing.
+    pub seconds: [f64; 3],
+    /// Steps of deposition, consolidation and shearing.
+    pub steps: [u64; 3],
+    /// The force network before and after shearing.
+    pub networks: [Network; 2],
+}
+
+fn law(wf: &WalledFile) -> ContactModel {
+    ContactModel::LinearCoulomb(LinearCoulomb {
+        kn: wf.contact.kn,
+        kt: wf.contact.kt,
+        mu: wf.contact.mu,
+        damping_ratio: wf.contact.damping_ratio,
+    })
+}
+
+/// The polygon of the scene file, centred at the origin.
+pub fn polygon(wf: &WalledFile) -> Result<Vec<Vec2>, String> {
+    let k = wf.sides();
+    let t = 2.0 * std::f64::consts::PI / k as Real;
+    let radius = (2.0 * wf.specimen.area / (k as Real * t.sin())).sqrt();
+    let mut v = [Vec2::zeros(); MAX_SIDES];
+    regular_polygon(k, radius, Vec2::zeros(), &mut v).map_err(err("specimen"))?;
+    Ok(v[..k].to_vec())
+}
+
+fn extent(v: &[Vec2]) -> (Vec2, Vec2) {
+    let mut lo = v[0];
+    let mut hi = v[0];
+    for p in v {
+        lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
+    (lo, hi)
+}
+
+/// Runs the whole experiment.
+pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, String> {
+    let p = &wf.particles;
+    let mean_d = 0.5 * (p.d_min + p.d_max);
+    let mean_area =
+        0.25 * std::f64::consts::PI * (mean_d * mean_d + (p.d_max - p.d_min).powi(2) / 12.0);
+    let poly0 = polygon(wf)?;
+    let (lo, hi) = extent(&poly0);
+    let (pw, ph) = (hi.x - lo.x, hi.y - lo.y);
+    let margin = wf.deposition.margin * mean_d;
+    let box_w = pw + 2.0 * margin;
+    let deposit_h = ph + 2.0 * margin;
+    let n0 = (wf.deposition.fraction * box_w * deposit_h / mean_area).ceil() as usize;
+    let gen_h = 2.0 * box_w;
+    let (cols, rows) = rectangle_grid(p.d_max, box_w, gen_h);
+    if cols * rows < n0 {
+        return Err(format!(
+            "deposition: the {:.3e} x {:.3e} m generation box holds {} disks on its grid, and {n0} are needed to bury the polygon at deposition.fraction = {}; lower deposition.fraction or deposition.margin",
+            box_w, gen_h, cols * rows, wf.deposition.fraction
+        ));
+    }
+
+    // 1. Deposition under gravity in a box of three planar walls.
+    let mut d = vec![0.0; n0];
+    uniform_diameters(p.d_min, p.d_max, wf.seed, &mut d).map_err(err("particle sizes"))?;
+    let mut slots = vec![0u32; cols * rows];
+    let mut x = vec![Vec2::zeros(); n0];
+    place_in_rectangle(
+        &d,
+        Vec2::zeros(),
+        box_w,
+        gen_h,
+        wf.seed ^ 0x5eed,
+        &mut slots,
+        &mut x,
+    )
+    .map_err(err("placement"))?;
+    let mut params = StepParams::new(law(wf));
+    params.thickness = p.thickness;
+    params.skin = wf.integration.skin * mean_d;
+    params.gravity = Vec2::new(0.0, -wf.deposition.gravity);
+    params.damping = Damping {
+        local: wf.deposition.local_damping,
+        ..Damping::NONE
+    };
+    let mut dep = Scene::new(
+        Capacities::for_particles(n0),
+        params,
+        Cell::open_box(0.0, 0.0, box_w, gen_h),
+    )
+    .map_err(err("deposition scene"))?;
+    for (wall_point, normal) in [
+        (Vec2::zeros(), Vec2::new(0.0, 1.0)),
+        (Vec2::zeros(), Vec2::new(1.0, 0.0)),
+        (Vec2::new(box_w, 0.0), Vec2::new(-1.0, 0.0)),
+    ] {
+        dep.add_wall(Wall::new(wall_point, normal).map_err(err("wall"))?)
+            .map_err(err("wall"))?;
+    }
+    for (xk, dk) in x.iter().zip(&d) {
+        dep.add_disk(&Disk::at_rest(*xk, 0.5 * dk, p.density))
+            .map_err(err("adding a disk"))?;
+    }
+    let dt_crit = dep.critical_time_step();
+    let dt = wf.integration.dt_fraction * dt_crit;
+    // The fall from the top of the box takes sqrt(2 h / g).
+    let fall = (2.0 * gen_h / wf.deposition.gravity).sqrt() / dt;
+    let settling = Settling {
+        kinetic_fraction: wf.deposition.kinetic_fraction,
+        unbalanced_ratio: wf.deposition.unbalanced_ratio,
+        min_steps: fall as u64,
+        max_steps: wf.deposition.max_steps,
+    };
+    let t0 = Instant::now();
+    obs.phase("deposition", 0);
+    let settled = deposit(&mut dep, &settling, dt, |steps, kin| {
+        obs.tick(steps, &format!("kinetic energy / (m g d) = {kin:.2e}"))
+    })
+    .map_err(err("deposition"))?;
+    let t_dep = t0.elapsed().as_secs_f64();
+    obs.finish(&format!(
+        "deposited {n0} disks: {} steps, kinetic {:.1e} m g d per disk, unbalanced {:.1e}{}",
+        settled.steps,
+        settled.kinetic_fraction,
+        settled.unbalanced_ratio,
+        if settled.settled {
+            ""
+        } else {
+            " (NOT settled)"
+        }
+    ));
+
+    // 2. Trim by the polygon, placed `margin` above the floor and centred.
+    let centre = Vec2::new(0.5 * box_w, margin - lo.y);
+    let poly: Vec<Vec2> = poly0.iter().map(|v| v + centre).collect();
+    let top = centre.y + hi.y;
+    // The deposit's surface over the polygon: the highest disk top in each
+    // column two mean diameters wide, averaged.
+    let xs = dep.positions();
+    let rs = dep.radii();
+    let ncol = ((pw / (2.0 * mean_d)).floor() as usize).max(1);
+    let mut col_top = vec![0.0f64; ncol];
+    for (xk, rk) in xs.iter().zip(rs) {
+        let c = ((xk.x - (centre.x + lo.x)) / (2.0 * mean_d)).floor();
+        if c >= 0.0 && (c as usize) < ncol {
+            col_top[c as usize] = col_top[c as usize].max(xk.y + rk);
+        }
+    }
+    let surface = col_top.iter().sum::<f64>() / ncol as f64;
+    if surface < top + 2.0 * mean_d {
+        return Err(format!(
+            "deposition: the deposit's surface ({surface:.4e} m) lies less than two mean diameters above the polygon's top ({top:.4e} m); raise deposition.fraction"
+        ));
+    }
+    let keep: Vec<usize> = (0..dep.len())
+        .filter(|&k| disk_inside(&poly, xs[k], rs[k]))
+        .collect();
+    let kept = keep.len();
+
+    // 3. The specimen: the kept disks at rest inside polygon walls, without
+    //    gravity, with the shearing's local damping.
+    let (plo, phi) = extent(&poly);
+    let pad = 0.1 * (phi.x - plo.x);
+    let mut params = *dep.params();
+    params.gravity = Vec2::zeros();
+    params.damping = Damping {
+        local: wf.integration.local_damping,
+        ..Damping::NONE
+    };
+    let caps = Capacities {
+        walls: MAX_SIDES,
+        ..Capacities::for_particles(kept)
+    };
+    let mut sc = Scene::new(
+        caps,
+        params,
+        Cell::open_box(plo.x - pad, plo.y - pad, phi.x + pad, phi.y + pad),
+    )
+    .map_err(err("specimen scene"))?;
+    for &k in &keep {
+        sc.add_disk(&Disk::at_rest(xs[k], rs[k], p.density))
+            .map_err(err("adding a disk"))?;
+    }
+    let spec = Specimen::add_to(&mut sc, &poly).map_err(err("specimen walls"))?;
+    let eq = Equilibrium {
+        unbalanced_ratio: wf.equilibrium.unbalanced_ratio,
+        stress_tolerance: wf.equilibrium.stress_tolerance,
+        min_steps: wf.equilibrium.min_steps,
+        max_steps: wf.equilibrium.max_steps,
+    };
+    let k = &wf.consolidation;
+    let cons = Consolidation {
+        pressure: k.pressure,
+        servo: Servo {
+            gain: k.servo_gain,
+            max_strain_per_step: k.max_strain_per_step,
+        },
+        equilibrium: eq,
+        max_steps: k.max_steps,
+    };
+    let t1 = Instant::now();
+    obs.phase("consolidation", 0);
+    let consolidated = consolidate(&mut sc, &spec, &cons, dt, |pr| {
+        obs.tick(
+            pr.steps,
+            &format!(
+                "p = {:.3e} Pa, unbalanced {:.1e}",
+                pr.pressure, pr.unbalanced_ratio
+            ),
+        )
+    })
+    .map_err(err("consolidation"))?;
+    let t_cons = t1.elapsed().as_secs_f64();
+    let void_ratio = spec.area(&sc) / sc.solid_area() - 1.0;
+    let coordination = sc.coordination();
+    obs.finish(&format!(
+        "trimmed to {kept} disks in a {}-gon, consolidated: e = {void_ratio:.4}, p = {:.4e} Pa, coordination {coordination:.3}, {} steps{}",
+        spec.sides,
+        consolidated.pressure,
+        consolidated.steps,
+        if consolidated.converged { "" } else { " (NOT converged)" }
+    ));
+    let before = Network::capture(&sc, &spec);
+
+    // 4. Shearing at constant p.
+    let h = &wf.shearing;
+    let program = Shearing {
+        increment: h.increment,
+        apply_steps: h.apply_steps,
+        servo: Servo {
+            gain: h.servo_gain,
+            max_strain_per_step: k.max_strain_per_step,
+        },
+        equilibrium: eq,
+    };
+    let mut run = ShearRun::start(&sc, spec, program, k.pressure).map_err(err("shearing start"))?;
+    let mut series = vec![run.record(&sc, 0, 0, consolidated.converged)];
+    let t2 = Instant::now();
+    let per_mille = (1000.0 * h.final_strain).round() as u64;
+    obs.phase("shearing (eps_q per mille)", per_mille);
+    let mut shear_steps = 0u64;
+    // eps_q grows by about twice the increment when the volume changes
+    // little; the cap stops a specimen that would never get there.
+    let cap = (4.0 * h.final_strain / h.increment).ceil() as u64;
+    while series.last().map(|r| r.eps_q).unwrap_or(0.0) < h.final_strain {
+        if run.done >= cap {
+            return Err(format!(
+                "shearing: eps_q reached only {:.4} after {cap} increments",
+                series.last().map(|r| r.eps_q).unwrap_or(0.0)
+            ));
+        }
+        let rec = run
+            .increment(&mut sc, dt)
+            .map_err(err("shearing increment"))?;
+        shear_steps += rec.steps;
+        obs.tick(
+            ((1000.0 * rec.eps_q).floor().max(0.0) as u64).min(per_mille),
+            &format!(
+                "eta = {:.3}, eps_v = {:.3} %, {} steps{}",
+                rec.measures.eta,
+                100.0 * rec.eps_v,
+                rec.steps,
+                if rec.converged { "" } else { ", not converged" }
+            ),
+        );
+        series.push(rec);
+    }
+    let t_shear = t2.elapsed().as_secs_f64();
+    let last = series.last().expect("a record");
+    obs.finish(&format!(
+        "{} increments to eps_q = {:.2} %: eta = {:.3}, eps_v = {:.3} %, {} reached the step cap",
+        run.done,
+        100.0 * last.eps_q,
+        last.measures.eta,
+        100.0 * last.eps_v,
+        series[1..].iter().filter(|r| !r.converged).count()
+    ));
+    let after = Network::capture(&sc, &run.specimen);
+    Ok(WalledOutcome {
+        deposited: n0,
+        deposition: settled,
+        kept,
+        sides: spec.sides,
+        consolidation: consolidated,
+        void_ratio,
+        coordination,
+        series,
+        dt: (dt, dt_crit),
+        seconds: [t_dep, t_cons, t_shear],
+        steps: [settled.steps, consolidated.steps, shear_steps],
+        networks: [before, after],
+    })
+}
+
+/// The shearing series as CSV: strains (compression positive, Li's sign),
+/// Li's stress measures of the wall stress, both stress tensors (tension
+/// positive, Pa), void ratio, coordination and the equilibrium columns.
+pub fn series_csv(o: &WalledOutcome) -> String {
+    let mut s = String::from(
+        "increment,eps1,eps2,eps_v,eps_q,sigma1,sigma2,p,q,eta,friction_angle_deg,\
+wall_s11,wall_s12,wall_s21,wall_s22,contact_s11,contact_s12,contact_s21,contact_s22,\
+void_ratio,coordination,steps,unbalanced_ratio,kinetic_energy,pressure_error,converged\n",
+    );
+    for r in &o.series {
+        let m = &r.measures;
+        let (w, c) = (r.wall_stress, r.contact_stress);
+        s += &format!(
+            "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6},{},{:.4e},{:.4e},{:.4e},{}\n",
+            r.index,
+            r.eps1,
+            r.eps2,
+            r.eps_v,
+            r.eps_q,
+            m.sigma1,
+            m.sigma2,
+            m.p,
+            m.q,
+            m.eta,
+            m.friction_angle().to_degrees(),
+            w[(0, 0)],
+            w[(0, 1)],
+            w[(1, 0)],
+            w[(1, 1)],
+            c[(0, 0)],
+            c[(0, 1)],
+            c[(1, 0)],
+            c[(1, 1)],
+            r.void_ratio,
+            r.coordination,
+            r.steps,
+            r.unbalanced_ratio,
+            r.kinetic_energy,
+            r.pressure_error,
+            r.converged as u8
+        );
+    }
+    s
+}
+
+/// The largest relative difference between the wall stress and the
+/// contact stress over the series, in `p` and in `q` (against p).
+pub fn stress_agreement(o: &WalledOutcome) -> (Real, Real) {
+    let mut dp: Real = 0.0;
+    let mut dq: Real = 0.0;
+    for r in &o.series {
+        let a = r.measures;
+        let b = dem2d::protocol::walled::StressMeasures::of(&r.contact_stress);
+        dp = dp.max((a.p - b.p).abs() / a.p);
+        dq = dq.max((a.q - b.q).abs() / a.p);
+    }
+    (dp, dq)
+}
+
+/// The run's summary, with the measures the paper states.
+pub fn summary(wf: &WalledFile, o: &WalledOutcome, wall: f64) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "# dem2d walled run summary (Li et al.)");
+    let _ = writeln!(
+        s,
+        "mu = {}, {}-gon of area {:.4e} m^2, disks {}-{} mm, kn = kt = {:e} N/m, thickness {} mm",
+        wf.contact.mu,
+        o.sides,
+        wf.specimen.area,
+        1e3 * wf.particles.d_min,
+        1e3 * wf.particles.d_max,
+        wf.contact.kn,
+        1e3 * wf.particles.thickness
+    );
+    let _ = writeln!(
+        s,
+        "dt = {:.4e} s = {} of the pair critical step {:.4e} s",
+        o.dt.0, wf.integration.dt_fraction, o.dt.1
+    );
+    let _ = writeln!(
+        s,
+        "deposition: {} disks under g = {} m/s^2, {} steps, kinetic energy {:.2e} m g d per disk, settled {}",
+        o.deposited, wf.deposition.gravity, o.deposition.steps, o.deposition.kinetic_fraction, o.deposition.settled
+    );
+    let _ = writeln!(
+        s,
+        "specimen: {} disks after the trim; consolidated to p = {:.4e} Pa in {} steps (converged {}): void ratio {:.4}, coordination {:.3}",
+        o.kept, o.consolidation.pressure, o.consolidation.steps, o.consolidation.converged, o.void_ratio, o.coordination
+    );
+    if let Some(last) = o.series.last() {
+        let peak = o
+            .series
+            .iter()
+            .max_by(|a, b| a.measures.eta.total_cmp(&b.measures.eta))
+            .expect("a record");
+        // The residual state: the mean eta over the last fifth of eps_q.
+        let tail: Vec<&ShearRecord> = o
+            .series
+            .iter()
+            .filter(|r| r.eps_q >= 0.8 * last.eps_q)
+            .collect();
+        let eta_tail = tail.iter().map(|r| r.measures.eta).sum::<f64>() / tail.len() as f64;
+        let phi = |eta: f64| (0.5 * eta).clamp(-1.0, 1.0).asin().to_degrees();
+        let _ = writeln!(
+            s,
+            "shearing: {} increments of {} to eps_q = {:.2} %",
+            o.series.len() - 1,
+            wf.shearing.increment,
+            100.0 * last.eps_q
+        );
+        let _ = writeln!(
+            s,
+            "  peak eta {:.4} at eps_q = {:.2} % (friction angle {:.2} deg); final eta {:.4}; mean eta over the last fifth {:.4} ({:.2} deg)",
+            peak.measures.eta,
+            100.0 * peak.eps_q,
+            phi(peak.measures.eta),
+            last.measures.eta,
+            eta_tail,
+            phi(eta_tail)
+        );
+        let vmax = o.series.iter().map(|r| r.eps_v).fold(f64::MIN, f64::max);
+        let vmin = o.series.iter().map(|r| r.eps_v).fold(f64::MAX, f64::min);
+        let _ = writeln!(
+            s,
+            "  eps_v (compression +) at the end {:.3} %, largest contraction {:.3} %, largest dilation {:.3} %; void ratio {:.4} -> {:.4}",
+            100.0 * last.eps_v,
+            100.0 * vmax.max(0.0),
+            -100.0 * vmin.min(0.0),
+            o.series[0].void_ratio,
+            last.void_ratio
+        );
+        let (dp, dq) = stress_agreement(o);
+        let band = o
+            .series
+            .iter()
+            .map(|r| r.pressure_error)
+            .fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "  p held within {:.3} % of p_c at every increment end; wall and contact stress differ by at most {:.2e} p in p and {:.2e} p in q; {} increments hit the step cap",
+            100.0 * band,
+            dp,
+            dq,
+            o.series[1..].iter().filter(|r| !r.converged).count()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "time: deposition {:.1} s ({} steps), consolidation {:.1} s ({} steps), shearing {:.1} s ({} steps); {:.1} s in all",
+        o.seconds[0], o.steps[0], o.seconds[1], o.steps[1], o.seconds[2], o.steps[2], wall
+    );
+    s
+}

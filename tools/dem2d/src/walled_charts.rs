@@ -1,0 +1,175 @@
+//! Figures of the walled experiment: the stress ratio and the volumetric
+//! strain against the deviatoric strain (Li et al., Fig. 2) and the force
+//! chains with line widths proportional to the contact force (Fig. 3).
+
+use crate::walled::{Network, WalledOutcome};
+use plotters::prelude::*;
+use std::fmt::Write as _;
+use std::path::Path;
+
+fn e<E: std::fmt::Debug>(x: E) -> String {
+    format!("chart: {x:?}")
+}
+
+/// Curves `(label, points)` on one chart of `title` into `area`.
+fn curves(
+    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    title: &str,
+    y_desc: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), String> {
+    let all = series.iter().flat_map(|(_, p)| p.iter());
+    let xmax = all.clone().map(|p| p.0).fold(1e-6, f64::max);
+    let ymin = all.clone().map(|p| p.1).fold(0.0, f64::min);
+    let ymax = all.map(|p| p.1).fold(1e-6, f64::max);
+    let pad = 0.05 * (ymax - ymin).max(1e-9);
+    let mut c = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..xmax, (ymin - pad)..(ymax + pad))
+        .map_err(e)?;
+    c.configure_mesh()
+        .x_desc("deviatoric strain eps_q = eps1 - eps2 (%)")
+        .y_desc(y_desc)
+        .draw()
+        .map_err(e)?;
+    for (k, (label, pts)) in series.iter().enumerate() {
+        let colour = Palette99::pick(k).to_rgba();
+        c.draw_series(LineSeries::new(pts.iter().cloned(), colour.stroke_width(2)))
+            .map_err(e)?
+            .label(label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+    }
+    if series.len() > 1 || !series[0].0.is_empty() {
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Li et al. Fig. 2: `eta = q / p` and `eps_v` (compression positive)
+/// against `eps_q`, one curve per run.
+pub fn response(runs: &[(String, &WalledOutcome)], path: &Path) -> Result<(), String> {
+    let root = SVGBackend::new(path, (900, 1000)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let (top, bottom) = root.split_vertically(520);
+    let eta: Vec<(String, Vec<(f64, f64)>)> = runs
+        .iter()
+        .map(|(l, o)| {
+            let p = o
+                .series
+                .iter()
+                .map(|r| (100.0 * r.eps_q, r.measures.eta))
+                .collect();
+            (l.clone(), p)
+        })
+        .collect();
+    curves(
+        &top,
+        "Shearing at constant mean pressure",
+        "stress ratio eta = q / p",
+        &eta,
+    )?;
+    let vol: Vec<(String, Vec<(f64, f64)>)> = runs
+        .iter()
+        .map(|(l, o)| {
+            let p = o
+                .series
+                .iter()
+                .map(|r| (100.0 * r.eps_q, 100.0 * r.eps_v))
+                .collect();
+            (l.clone(), p)
+        })
+        .collect();
+    curves(
+        &bottom,
+        "",
+        "volumetric strain eps_v (%, contraction +)",
+        &vol,
+    )?;
+    root.present().map_err(e)
+}
+
+/// Li et al. Fig. 3: every disk-disk contact as a line between the centres
+/// and every wall contact as a line from the centre to the contact point,
+/// its width proportional to the normal force (the largest force 6 px
+/// wide); disks in light outline, the polygon in black.
+pub fn force_chains(n: &Network, title: &str, path: &Path) -> Result<(), String> {
+    let (mut lo, mut hi) = (n.polygon[0], n.polygon[0]);
+    for p in &n.polygon {
+        lo = dem2d::geom::Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = dem2d::geom::Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
+    let px = 900.0;
+    let scale = px / (hi.x - lo.x);
+    let py = (hi.y - lo.y) * scale;
+    let pad = 20.0;
+    let map = |v: dem2d::geom::Vec2| {
+        (
+            pad + (v.x - lo.x) * scale,
+            pad + 30.0 + (hi.y - v.y) * scale,
+        )
+    };
+    let fmax = n
+        .contacts
+        .iter()
+        .map(|c| c.2)
+        .chain(n.wall_contacts.iter().map(|c| c.2))
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0}\" height=\"{:.0}\">",
+        px + 2.0 * pad,
+        py + 2.0 * pad + 30.0
+    );
+    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    let _ = writeln!(
+        s,
+        "<text x=\"{pad}\" y=\"24\" font-family=\"sans-serif\" font-size=\"18\">{title} (line width proportional to the normal force; largest {fmax:.3e} N)</text>"
+    );
+    for (x, r) in n.x.iter().zip(&n.r) {
+        let (cx, cy) = map(*x);
+        let _ = writeln!(
+            s,
+            "<circle cx=\"{cx:.2}\" cy=\"{cy:.2}\" r=\"{:.2}\" fill=\"none\" stroke=\"#d0d0d0\" stroke-width=\"0.5\"/>",
+            r * scale
+        );
+    }
+    let mut line = |a: dem2d::geom::Vec2, b: dem2d::geom::Vec2, f: f64| {
+        let (x1, y1) = map(a);
+        let (x2, y2) = map(b);
+        let _ = writeln!(
+            s,
+            "<line x1=\"{x1:.2}\" y1=\"{y1:.2}\" x2=\"{x2:.2}\" y2=\"{y2:.2}\" stroke=\"black\" stroke-width=\"{:.3}\"/>",
+            6.0 * f / fmax
+        );
+    };
+    for &(i, j, f) in &n.contacts {
+        line(n.x[i], n.x[j], f);
+    }
+    for &(i, p, f) in &n.wall_contacts {
+        line(n.x[i], p, f);
+    }
+    let pts: Vec<String> = n
+        .polygon
+        .iter()
+        .map(|v| {
+            let (x, y) = map(*v);
+            format!("{x:.2},{y:.2}")
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "<polygon points=\"{}\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>",
+        pts.join(" ")
+    );
+    s += "</svg>\n";
+    crate::output::write_atomic(path, &s)
+}
