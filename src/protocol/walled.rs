@@ -393,25 +393,29 @@ pub struct WallReport {
     pub converged: bool,
 }
 
-/// Consolidation of a specimen to a mean pressure by an isotropic
-/// deformation of its walls.
+/// Consolidation of a specimen to an isotropic stress by its walls.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Consolidation {
-    /// Target mean stress (compression positive).
+    /// Target stress, the same in both directions (compression positive).
     pub pressure: Real,
-    /// The servo on the isotropic rate, against
+    /// The servo on each direction's rate, against
     /// [`Specimen::servo_moduli`] (see [`Servo`]).
     pub servo: Servo,
     /// The equilibrium to reach: met in two successive steps after
-    /// `min_steps`, the pressure within `stress_tolerance` of the target.
+    /// `min_steps`, both normal stresses within `stress_tolerance` of the
+    /// target.
     pub equilibrium: Equilibrium,
     /// Most steps of the whole consolidation (its own cap: the approach
     /// from a trimmed deposit takes longer than a relaxation).
     pub max_steps: u64,
 }
 
-/// Brings the specimen to `c.pressure` and on to equilibrium, steering the
-/// walls' isotropic rate from the wall stress every step. `progress` is
+/// Brings the specimen to an isotropic stress `c.pressure` and on to
+/// equilibrium: two servos, one per direction, steer the walls' rates
+/// `L11` and `L22` from the wall stress's `sigma11` and `sigma22` every
+/// step (a deposit is anisotropic, and an isotropic strain would keep its
+/// anisotropy); equilibrium holds both within `stress_tolerance` of the
+/// target. `progress` is
 /// called every 100 steps. The walls are at rest when it returns.
 pub fn consolidate<F: FnMut(&WallProgress)>(
     scene: &mut Scene,
@@ -434,10 +438,15 @@ pub fn consolidate<F: FnMut(&WallProgress)>(
         let mut settled = 0u32;
         loop {
             let area = spec.area(scene);
-            let p = StressMeasures::of(&spec.wall_stress(scene)).p;
+            let ws = spec.wall_stress(scene);
+            let p = StressMeasures::of(&ws).p;
             let (c1, c2) = spec.servo_moduli(scene, area);
             let st = *scene.last_stats();
-            let err = (p - p_target).abs() / p_target;
+            // Both normal stresses on the target: an isotropic state.
+            let err = (-ws[(0, 0)] - p_target)
+                .abs()
+                .max((-ws[(1, 1)] - p_target).abs())
+                / p_target;
             if steps >= eq.min_steps && steps > 0 && eq.met(&st, err) {
                 settled += 1;
                 if settled >= 2 {
@@ -449,8 +458,9 @@ pub fn consolidate<F: FnMut(&WallProgress)>(
             if steps >= max_steps {
                 return Ok(report(steps, p, &st, false));
             }
-            let rate = servo.rate(-p, -p_target, 0.5 * (c1 + c2), dt);
-            spec.drive(scene, Mat2::identity() * rate)?;
+            let r1 = servo.rate(ws[(0, 0)], -p_target, c1, dt);
+            let r2 = servo.rate(ws[(1, 1)], -p_target, c2, dt);
+            spec.drive(scene, Mat2::new(r1, 0.0, 0.0, r2))?;
             let st = scene.step(dt)?;
             steps += 1;
             if steps % 100 == 0 {

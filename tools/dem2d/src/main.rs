@@ -16,6 +16,7 @@ mod output;
 mod scene_file;
 mod snapshot;
 mod study;
+mod sweep;
 mod walled;
 mod walled_charts;
 mod walled_file;
@@ -48,6 +49,13 @@ const USAGE: &str = "usage:
   dem2d run --resume DIR [--stop-after K] [--quiet]
       Continues the run in DIR from its checkpoint, bit for bit as if it had
       not stopped.
+  dem2d sweep [SCENE.toml] [--quick] [--out DIR] [--jobs N] [--mu LIST]
+            [--force] [--quiet]
+      Li et al.'s friction sweep: one walled specimen per friction (default
+      0, 0.1, 0.2, 0.5, 1, 10; --quick: the reduced specimen at 0 and 0.5),
+      N at a time (default: one per core), each in DIR/mu_<mu>/, then
+      sweep.csv, summary.txt, response.svg (Fig. 2) and void_ratio.svg
+      (Fig. 1) in DIR (default dem2d-sweep).
   dem2d scene [--kind biaxial|walled] [--quick]
       Prints the default scene file (every field, with its default).
   dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG] [--force]
@@ -126,6 +134,9 @@ fn real_main(args: &[String]) -> Result<(), String> {
     let cmd = it.next().map(String::as_str).unwrap_or("--help");
     if cmd == "study" {
         return study::main(&args[1..]);
+    }
+    if cmd == "sweep" {
+        return sweep_main(&args[1..]);
     }
     let (mut quick, mut force, mut quiet) = (false, false, false);
     let mut out: Option<PathBuf> = None;
@@ -625,10 +636,6 @@ fn scene_kind(text: &str) -> Result<String, String> {
 }
 
 fn run_walled(wf: &WalledFile, force: bool, quiet: bool) -> Result<(), String> {
-    let dir = PathBuf::from(&wf.output);
-    prepare_output(&dir, force)?;
-    let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
-    output::write(&dir, "scene.toml", &wf.to_toml()).map_err(io)?;
     let t0 = Instant::now();
     if !quiet {
         println!(
@@ -637,7 +644,7 @@ fn run_walled(wf: &WalledFile, force: bool, quiet: bool) -> Result<(), String> {
             wf.contact.mu,
             wf.sides(),
             wf.specimen.area,
-            dir.display()
+            wf.output
         );
     }
     let mut bar = Bar {
@@ -645,7 +652,30 @@ fn run_walled(wf: &WalledFile, force: bool, quiet: bool) -> Result<(), String> {
         quiet,
         t0,
     };
-    let o = walled::run(wf, &mut bar)?;
+    prepare_output(Path::new(&wf.output), force)?;
+    let o = run_walled_into(wf, quiet, &mut bar)?;
+    if !quiet {
+        let text = std::fs::read_to_string(Path::new(&wf.output).join("summary.txt"))
+            .map_err(|e| format!("{}: {e}", wf.output))?;
+        print!("{text}");
+    }
+    drop(o);
+    Ok(())
+}
+
+/// Runs one walled specimen into its (prepared) output folder and writes
+/// its files; returns the outcome.
+fn run_walled_into(
+    wf: &WalledFile,
+    _quiet: bool,
+    obs: &mut dyn experiment::Observer,
+) -> Result<walled::WalledOutcome, String> {
+    let dir = PathBuf::from(&wf.output);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
+    output::write(&dir, "scene.toml", &wf.to_toml()).map_err(io)?;
+    let t0 = Instant::now();
+    let o = walled::run(wf, obs)?;
     let wall = t0.elapsed().as_secs_f64();
     output::write(&dir, "series.csv", &walled::series_csv(&o)).map_err(io)?;
     let label = format!("mu = {}", wf.contact.mu);
@@ -666,8 +696,69 @@ fn run_walled(wf: &WalledFile, force: bool, quiet: bool) -> Result<(), String> {
     )?;
     let summary = walled::summary(wf, &o, wall);
     output::write(&dir, "summary.txt", &summary).map_err(io)?;
-    if !quiet {
-        print!("{summary}");
+    Ok(o)
+}
+
+/// `dem2d sweep [SCENE.toml] [--quick] [--out DIR] [--jobs N] [--mu LIST]`.
+fn sweep_main(args: &[String]) -> Result<(), String> {
+    let mut it = args.iter();
+    let (mut quick, mut force, mut quiet) = (false, false, false);
+    let mut out: Option<PathBuf> = None;
+    let mut jobs = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let mut mus: Option<Vec<f64>> = None;
+    let mut file: Option<PathBuf> = None;
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--quick" => quick = true,
+            "--force" => force = true,
+            "--quiet" => quiet = true,
+            "--out" => out = Some(it.next().ok_or("--out needs a folder")?.into()),
+            "--jobs" => {
+                let v = it.next().ok_or("--jobs needs a count")?;
+                jobs = v
+                    .parse()
+                    .ok()
+                    .filter(|j: &usize| *j > 0)
+                    .ok_or(format!("--jobs {v}: not a positive count"))?;
+            }
+            "--mu" => {
+                let v = it.next().ok_or("--mu needs a list such as 0,0.5,10")?;
+                let list: Result<Vec<f64>, _> = v.split(',').map(str::parse::<f64>).collect();
+                let list = list.map_err(|_| format!("--mu {v}: not a list of numbers"))?;
+                if list.is_empty() || list.iter().any(|m| !(m.is_finite() && *m >= 0.0)) {
+                    return Err(format!("--mu {v}: each friction must be >= 0 and finite"));
+                }
+                mus = Some(list);
+            }
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                return Ok(());
+            }
+            s if s.starts_with("--") => return Err(format!("sweep: unknown option {s}\n{USAGE}")),
+            s if file.is_none() => file = Some(s.into()),
+            s => return Err(format!("sweep: more than one scene file ({s})")),
+        }
     }
-    Ok(())
+    if file.is_some() && quick {
+        return Err("--quick replaces the scene file; give one or the other".into());
+    }
+    let base = match &file {
+        Some(f) => {
+            let t = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
+            WalledFile::parse(&t).map_err(|e| format!("{}: {e}", f.display()))?
+        }
+        None if quick => WalledFile::quick(),
+        None => WalledFile::default(),
+    };
+    let mus = mus.unwrap_or_else(|| {
+        if quick {
+            vec![0.0, 0.5]
+        } else {
+            sweep::PAPER_MU.to_vec()
+        }
+    });
+    let dir = out.unwrap_or_else(|| sweep::default_dir(quick));
+    sweep::run(&base, &mus, jobs, &dir, force, quiet)
 }

@@ -186,18 +186,43 @@ pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, Str
     let dt = wf.integration.dt_fraction * dt_crit;
     // The fall from the top of the box takes sqrt(2 h / g).
     let fall = (2.0 * gen_h / wf.deposition.gravity).sqrt() / dt;
-    let settling = Settling {
-        kinetic_fraction: wf.deposition.kinetic_fraction,
-        unbalanced_ratio: wf.deposition.unbalanced_ratio,
+    let landing = Settling {
+        kinetic_fraction: wf.deposition.quench_fraction,
+        unbalanced_ratio: Real::INFINITY,
         min_steps: fall as u64,
         max_steps: wf.deposition.max_steps,
     };
     let t0 = Instant::now();
     obs.phase("deposition", 0);
-    let settled = deposit(&mut dep, &settling, dt, |steps, kin| {
-        obs.tick(steps, &format!("kinetic energy / (m g d) = {kin:.2e}"))
+    let landed = deposit(&mut dep, &landing, dt, |steps, kin| {
+        obs.tick(
+            steps,
+            &format!("falling: kinetic energy / (m g d) = {kin:.2e}"),
+        )
     })
     .map_err(err("deposition"))?;
+    let mut quench = *dep.params();
+    quench.damping.local = wf.integration.local_damping;
+    dep.set_params(quench).map_err(err("deposition"))?;
+    let settling = Settling {
+        kinetic_fraction: wf.deposition.kinetic_fraction,
+        unbalanced_ratio: wf.deposition.unbalanced_ratio,
+        min_steps: 0,
+        max_steps: wf
+            .deposition
+            .max_steps
+            .saturating_sub(landed.steps)
+            .max(100),
+    };
+    let mut settled = deposit(&mut dep, &settling, dt, |steps, kin| {
+        obs.tick(
+            landed.steps + steps,
+            &format!("settling: kinetic energy / (m g d) = {kin:.2e}"),
+        )
+    })
+    .map_err(err("deposition"))?;
+    settled.steps += landed.steps;
+    settled.settled &= landed.settled;
     let t_dep = t0.elapsed().as_secs_f64();
     obs.finish(&format!(
         "deposited {n0} disks: {} steps, kinetic {:.1e} m g d per disk, unbalanced {:.1e}{}",

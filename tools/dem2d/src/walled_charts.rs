@@ -173,3 +173,42 @@ pub fn force_chains(n: &Network, title: &str, path: &Path) -> Result<(), String>
     s += "</svg>\n";
     crate::output::write_atomic(path, &s)
 }
+
+/// Li et al. Fig. 1: the void ratio before shearing against the friction
+/// coefficient (`(mu, e)` pairs; a logarithmic axis would hide mu = 0, so
+/// mu above 1 is drawn at its place on a linear axis clipped at 1.2 and
+/// labelled).
+pub fn void_ratio_against_friction(points: &[(f64, f64)], path: &Path) -> Result<(), String> {
+    let root = SVGBackend::new(path, (800, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let shown: Vec<(f64, f64)> = points.iter().map(|&(m, v)| (m.min(1.2), v)).collect();
+    let ymin = shown.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+    let ymax = shown.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+    let pad = 0.1 * (ymax - ymin).max(1e-3);
+    let mut c = ChartBuilder::on(&root)
+        .caption("Void ratio before shearing", ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(-0.05..1.25, (ymin - pad)..(ymax + pad))
+        .map_err(e)?;
+    c.configure_mesh()
+        .x_desc("particle friction coefficient mu (mu > 1 drawn at 1.2)")
+        .y_desc("void ratio e")
+        .draw()
+        .map_err(e)?;
+    let mut sorted = shown.clone();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    c.draw_series(LineSeries::new(
+        sorted.iter().cloned(),
+        BLUE.stroke_width(2),
+    ))
+    .map_err(e)?;
+    c.draw_series(points.iter().zip(&shown).map(|(&(m, _), &(x, y))| {
+        EmptyElement::at((x, y))
+            + Circle::new((0, 0), 5, BLUE.filled())
+            + Text::new(format!("mu = {m}"), (8, -14), ("sans-serif", 14))
+    }))
+    .map_err(e)?;
+    root.present().map_err(e)
+}

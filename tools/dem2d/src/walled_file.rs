@@ -97,6 +97,12 @@ pub struct Deposition {
     /// Packing fraction assumed to size the deposit (0.8): the box holds
     /// enough disks to bury the polygon at it.
     pub fraction: f64,
+    /// Once the kinetic energy per disk falls below this fraction of the
+    /// mean disk's m g d (1e-2: the disks have landed and the structure
+    /// has formed), the local damping rises to the consolidation's
+    /// (`integration.local_damping`) to quench what motion is left
+    /// (without it frictionless deposits rattle for 10^6 more steps).
+    pub quench_fraction: f64,
     /// Settled when the kinetic energy per disk is below this fraction of
     /// the mean disk's m g d (1e-4) ...
     pub kinetic_fraction: f64,
@@ -188,6 +194,7 @@ impl Default for WalledFile {
                 local_damping: 0.1,
                 margin: 4.0,
                 fraction: 0.8,
+                quench_fraction: 1e-2,
                 kinetic_fraction: 1e-4,
                 unbalanced_ratio: 1e-2,
                 max_steps: 20_000_000,
@@ -380,6 +387,14 @@ impl WalledFile {
         }
         frac(&mut e, "deposition.fraction", d.fraction);
         pos(&mut e, "deposition.kinetic_fraction", d.kinetic_fraction);
+        if !(d.quench_fraction >= d.kinetic_fraction && d.quench_fraction.is_finite()) {
+            bad(
+                &mut e,
+                "deposition.quench_fraction",
+                d.quench_fraction,
+                ">= deposition.kinetic_fraction and finite",
+            );
+        }
         pos(&mut e, "deposition.unbalanced_ratio", d.unbalanced_ratio);
         if d.max_steps == 0 {
             bad(&mut e, "deposition.max_steps", d.max_steps, "> 0");
