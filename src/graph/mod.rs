@@ -12,6 +12,10 @@
 //!   signed area, in coordinates unwrapped along each face, and checks the
 //!   embedding (Euler relation, areas, closure).
 //!
+//! [`walled`] closes the graph of a convex polygon specimen by its walls
+//! (an augmented assembly of disks, wall nodes and corners), so that its
+//! cells tile the polygon.
+//!
 //! A half-edge `he` belongs to kept edge `he >> 1`; `he & 1 == 0` runs from
 //! `pairs[c][0]` to `pairs[c][1]` with image shift `shifts[c]`, `he & 1 == 1`
 //! runs back with the opposite shift.
@@ -19,6 +23,7 @@
 mod faces;
 mod filter;
 mod halfedge;
+pub mod walled;
 
 pub(crate) use faces::Sum;
 
