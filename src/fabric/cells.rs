@@ -179,14 +179,20 @@ pub struct VoidVectorFabric {
 /// non-zero length; `InvalidArgument` when all are parallel (no fit in two
 /// dimensions).
 pub fn void_vector_fabric(v: &[Vec2]) -> Result<VoidVectorFabric> {
-    if !v.iter().all(|x| finite2(*x)) {
+    vector_fabric_of(v.iter().copied())
+}
+
+/// [`void_vector_fabric`] of the vectors an iterator gives (walked twice:
+/// the check, then the sums).
+pub(crate) fn vector_fabric_of(v: impl Iterator<Item = Vec2> + Clone) -> Result<VoidVectorFabric> {
+    if !v.clone().all(finite2) {
         return Err(Status::NonFiniteInput);
     }
     let mut m = Moments::default();
     for x in v {
         let len = sqrt(x.norm_squared());
         if len > 0.0 {
-            m.add(*x, x / len);
+            m.add(x, x / len);
         }
     }
     if m.count == 0.0 {

@@ -24,6 +24,7 @@ mod contacts;
 mod directional;
 mod sff;
 mod voids;
+mod walled;
 
 pub use cells::{
     cell_fabric, cell_fabric_tensor, cell_orientation, shape_index, void_cell_fabric,
@@ -33,3 +34,7 @@ pub use contacts::{contact_fabric, contact_stress, ContactFabric, Contacts};
 pub use directional::{Anisotropy, VectorFit};
 pub use sff::{stress_force_fabric, StressForceFabric};
 pub use voids::{valence_histogram, void_statistics, VoidStatistics};
+pub use walled::{
+    walled_statistics, walled_valences, walled_void_vector_iter, walled_void_vectors,
+    WalledStatistics,
+};
