@@ -14,6 +14,10 @@ use std::time::Instant;
 /// The paper's friction coefficients.
 pub const PAPER_MU: [f64; 6] = [0.0, 0.1, 0.2, 0.5, 1.0, 10.0];
 
+/// One specimen's result: its outcome and wall-clock seconds, or why it
+/// failed.
+type Outcome = Result<(WalledOutcome, f64), String>;
+
 /// One specimen's progress line in a shared display.
 struct Line {
     multi: Option<MultiProgress>,
@@ -103,7 +107,7 @@ pub fn run(
     let mut order: Vec<usize> = (0..scenes.len()).collect();
     order.sort_by(|&a, &b| scenes[b].contact.mu.total_cmp(&scenes[a].contact.mu));
     let queue = Arc::new(Mutex::new(order));
-    let results: Arc<Mutex<Vec<Option<Result<(WalledOutcome, f64), String>>>>> =
+    let results: Arc<Mutex<Vec<Option<Outcome>>>> =
         Arc::new(Mutex::new((0..scenes.len()).map(|_| None).collect()));
     std::thread::scope(|s| {
         for _ in 0..jobs.max(1).min(scenes.len()) {

@@ -62,6 +62,51 @@ impl Network {
     }
 }
 
+/// An aligned byte buffer for the kernel's workspaces.
+struct Workspace(Vec<u64>);
+
+impl Workspace {
+    fn new(bytes: usize) -> Workspace {
+        Workspace(vec![0u64; bytes.div_ceil(8)])
+    }
+    fn bytes(&mut self) -> &mut [u8] {
+        let n = self.0.len() * 8;
+        // SAFETY: a u64 buffer viewed as bytes: the same memory, and u8 has
+        // no alignment or validity requirement.
+        unsafe { std::slice::from_raw_parts_mut(self.0.as_mut_ptr() as *mut u8, n) }
+    }
+}
+
+/// The void cells of the specimen, closed by its walls (Li et al.,
+/// "Void cell statistics"), and their statistics.
+pub fn cell_statistics(scene: &Scene) -> Result<dem2d::fabric::WalledStatistics, String> {
+    use dem2d::graph::walled;
+    let data = walled::SpecimenData::from_scene(scene).map_err(err("void cells"))?;
+    let spec = data.specimen();
+    let mut ws = Workspace::new(walled::workspace_size(
+        spec.positions.len(),
+        spec.pairs.len(),
+        spec.wall_pairs.len(),
+        spec.vertices.len(),
+    ));
+    let c = walled::close(&spec, 0.0, ws.bytes()).map_err(err("void cells"))?;
+    let zeros = vec![Vec2::zeros(); c.nodes()];
+    let spins = vec![0.0; c.nodes()];
+    let mut wa = Workspace::new(dem2d::voidcell::workspace_size(c.nodes(), c.pairs.len()));
+    let opts = dem2d::voidcell::Options {
+        force_threshold: c.force_threshold,
+        ..dem2d::voidcell::Options::default()
+    };
+    let m = dem2d::voidcell::Motion {
+        motion: &zeros,
+        spins: &spins,
+        cell_gradient: dem2d::geom::Mat2::zeros(),
+    };
+    let cells = dem2d::voidcell::analyse(&c.assembly(), &m, &opts, wa.bytes())
+        .map_err(err("void cells"))?;
+    dem2d::fabric::walled_statistics(&cells, &c).map_err(err("void cell statistics"))
+}
+
 /// What a walled run produced.
 pub struct WalledOutcome {
     /// Disks deposited.
@@ -88,6 +133,8 @@ pub struct WalledOutcome {
     pub steps: [u64; 3],
     /// The force network before and after shearing.
     pub networks: [Network; 2],
+    /// The void cells' statistics before and after shearing.
+    pub cells: [dem2d::fabric::WalledStatistics; 2],
 }
 
 fn law(wf: &WalledFile) -> ContactModel {
@@ -327,6 +374,7 @@ pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, Str
         if consolidated.converged { "" } else { " (NOT converged)" }
     ));
     let before = Network::capture(&sc, &spec);
+    let cells_before = cell_statistics(&sc)?;
 
     // 4. Shearing at constant p.
     let h = &wf.shearing;
@@ -382,6 +430,7 @@ pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, Str
         series[1..].iter().filter(|r| !r.converged).count()
     ));
     let after = Network::capture(&sc, &run.specimen);
+    let cells_after = cell_statistics(&sc)?;
     Ok(WalledOutcome {
         deposited: n0,
         deposition: settled,
@@ -395,6 +444,7 @@ pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, Str
         seconds: [t_dep, t_cons, t_shear],
         steps: [settled.steps, consolidated.steps, shear_steps],
         networks: [before, after],
+        cells: [cells_before, cells_after],
     })
 }
 
@@ -543,6 +593,24 @@ pub fn summary(wf: &WalledFile, o: &WalledOutcome, wall: f64) -> String {
             dp,
             dq,
             o.series[1..].iter().filter(|r| !r.converged).count()
+        );
+    }
+    for (when, c) in [
+        ("before shearing", &o.cells[0]),
+        ("at the end", &o.cells[1]),
+    ] {
+        let _ = writeln!(
+            s,
+            "void cells {when}: {} cells tiling the polygon to {:.1e} of its area (V - E + F = {}); void ratio from the cells (eq. 12) {:.6} against {:.6} from the areas; eq. 13 gives {:.4} (a wall contact bounds two cells); omega^p = {:.3}, omega^v = {:.3}, mean A^v / mean A^p = {:.3}",
+            c.cells,
+            ((c.cell_area - c.polygon_area) / c.polygon_area).abs(),
+            c.euler,
+            c.void_ratio(),
+            c.polygon_void_ratio(),
+            c.void_ratio_eq13(),
+            c.particle_coordination(),
+            c.cell_coordination(),
+            c.mean_cell_area() / c.mean_particle_area()
         );
     }
     let _ = writeln!(
