@@ -363,8 +363,11 @@ unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
 
 /// Adds a disk at rest at `(x, y)` with `radius` and `density`; `*id`
 /// receives its identifier (0, 1, 2, ... in insertion order; `id` may be
-/// NULL). Non-finite values: `DEM2D_STATUS_NON_FINITE_INPUT`; radius or
-/// density <= 0: `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
+/// NULL). Its mass is `m = density * pi * radius^2 * thickness` (the
+/// configuration's `thickness`: `density` is per volume) and its moment of
+/// inertia `m * radius^2 / 2`, a uniform disk's. Non-finite values:
+/// `DEM2D_STATUS_NON_FINITE_INPUT`; radius or density <= 0:
+/// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
 /// `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
 /// one scene.
 ///
