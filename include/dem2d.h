@@ -18,7 +18,7 @@
 #define DEM2D_VERSION_MAJOR 0
 
 // Minor version of the library, as in `Cargo.toml`.
-#define DEM2D_VERSION_MINOR 1
+#define DEM2D_VERSION_MINOR 2
 
 // Patch version of the library, as in `Cargo.toml`.
 #define DEM2D_VERSION_PATCH 0
@@ -428,6 +428,35 @@ typedef struct dem2d_voidcell_summary {
   // Mean valence of the most deforming cells.
   double high_valence;
 } dem2d_voidcell_summary;
+
+// A wall of a scene, as `dem2d_scene_get_walls` reads it back: a line
+// (`length` is `INFINITY`) or a segment from `point` to `end`.
+//
+// A wall is one-sided: a disk touches it from the side `normal` points
+// to. A segment's normal is to the left of `point -> end`, so a polygon
+// whose vertices are listed counter-clockwise faces inward; beyond its
+// ends a segment touches with its end points (end caps). A line moves at
+// `velocity`; a segment's ends move at `velocity` and `end_velocity` (it
+// may translate, turn and stretch), and the step moves the walls. The
+// disks do not push the walls: their forces are recorded only.
+typedef struct dem2d_wall {
+  // A point of the line, or the first end of a segment (length).
+  double point[2];
+  // The second end of a segment (length); equal to `point` for a line.
+  double end[2];
+  // Unit normal into the domain (for a segment, to the left of
+  // `point -> end`).
+  double normal[2];
+  // Velocity of the line, or of the first end of a segment
+  // (length / time).
+  double velocity[2];
+  // Velocity of the second end of a segment (length / time); equal to
+  // `velocity` for a line.
+  double end_velocity[2];
+  // Length of a segment, `|end - point|` (length); `INFINITY` for a
+  // line (the test `isinf(length)` tells a line from a segment).
+  double length;
+} dem2d_wall;
 
 // The usual [`Compaction::taper`]: a void-ratio target is approached
 // with a decreasing rate over its last 0.05 of void ratio.
@@ -1056,6 +1085,260 @@ dem2d_status dem2d_voidcell_analyse(const struct dem2d_voidcell_input *assembly,
                                     const struct dem2d_voidcell_cells *cells,
                                     size_t *n_cells,
                                     struct dem2d_voidcell_summary *summary);
+
+// Adds a fixed infinite line wall through `(x, y)` with normal
+// `(nx, ny)`, which points into the domain (normalised here; it need not
+// be a unit vector). `*index` receives the wall's index (0, 1, 2, ... in
+// the order walls are added, shared with segments; `index` may be NULL).
+// Set its velocity with `dem2d_scene_set_wall_velocity`.
+//
+// Errors (scene unchanged, `*index` not written): a non-finite value
+// `DEM2D_STATUS_NON_FINITE_INPUT`; a zero normal
+// `DEM2D_STATUS_INVALID_ARGUMENT`; a scene that already holds its largest
+// number of walls (8 for a scene made from a `dem2d_scene_config`)
+// `DEM2D_STATUS_CAPACITY_EXCEEDED`.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene gives
+// `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_add_line_wall(struct dem2d_scene *scene,
+                                       double x,
+                                       double y,
+                                       double nx,
+                                       double ny,
+                                       uint32_t *index);
+
+// Adds a fixed segment wall from `(ax, ay)` to `(bx, by)`, with end caps;
+// its normal is to the left of `a -> b`, so the sides of a polygon listed
+// counter-clockwise face inward. `*index` receives the wall's index (0,
+// 1, 2, ... in the order walls are added, shared with lines; `index` may
+// be NULL). Drive it with `dem2d_scene_set_wall_velocity` (a translation)
+// or `dem2d_scene_set_wall_end_velocities`.
+//
+// Errors (scene unchanged, `*index` not written): a non-finite value
+// `DEM2D_STATUS_NON_FINITE_INPUT`; ends that coincide
+// `DEM2D_STATUS_INVALID_ARGUMENT`; a scene that already holds its largest
+// number of walls (8 for a scene made from a `dem2d_scene_config`)
+// `DEM2D_STATUS_CAPACITY_EXCEEDED`.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene gives
+// `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_add_segment_wall(struct dem2d_scene *scene,
+                                          double ax,
+                                          double ay,
+                                          double bx,
+                                          double by,
+                                          uint32_t *index);
+
+// Sets the velocity `(vx, vy)` (length / time) of wall `wall`: a line's,
+// or both ends' of a segment (a translation). The walls move with the
+// following steps.
+//
+// Errors (scene unchanged): an unknown wall
+// `DEM2D_STATUS_INDEX_OUT_OF_RANGE`; a non-finite value
+// `DEM2D_STATUS_NON_FINITE_INPUT`.
+//
+// Handle calls: the scene stays owned by whoever created it. A NULL scene
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// changes. Not thread-safe on one scene; distinct scenes may be used from
+// distinct threads.
+//
+// # Safety
+// A scene pointer must come from `dem2d_scene_new` or
+// `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_set_wall_velocity(struct dem2d_scene *scene,
+                                           uint32_t wall,
+                                           double vx,
+                                           double vy);
+
+// Sets the velocities (length / time) of a segment wall's first end
+// (`point`), `(ax, ay)`, and second end (`end`), `(bx, by)`: the segment
+// then translates, turns and stretches, the velocity of a point of it
+// interpolated linearly between its ends (the sides of a polygon whose
+// vertices follow a homogeneous deformation). A line takes only equal
+// velocities (then as `dem2d_scene_set_wall_velocity`). A step whose
+// motion would make a segment's ends meet fails with
+// `DEM2D_STATUS_DEGENERATE_CELL` (scene restored).
+//
+// Errors (scene unchanged): an unknown wall
+// `DEM2D_STATUS_INDEX_OUT_OF_RANGE`; a non-finite value
+// `DEM2D_STATUS_NON_FINITE_INPUT`; a line given two different velocities
+// `DEM2D_STATUS_INVALID_ARGUMENT`.
+//
+// Handle calls: the scene stays owned by whoever created it. A NULL scene
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// changes. Not thread-safe on one scene; distinct scenes may be used from
+// distinct threads.
+//
+// # Safety
+// A scene pointer must come from `dem2d_scene_new` or
+// `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_set_wall_end_velocities(struct dem2d_scene *scene,
+                                                 uint32_t wall,
+                                                 double ax,
+                                                 double ay,
+                                                 double bx,
+                                                 double by);
+
+// Number of walls, into `*n_walls`.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_wall_count(struct dem2d_scene *scene, size_t *n_walls);
+
+// Copies the walls as they are now (moved by the steps so far) into
+// `walls`, in index order; `len` must be exactly the number of walls
+// (`dem2d_scene_wall_count`; `DEM2D_STATUS_LENGTH_MISMATCH` otherwise,
+// nothing written). `{NULL, 0}` is accepted for a scene without walls.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_get_walls(struct dem2d_scene *scene, struct dem2d_wall *walls, size_t len);
+
+// Copies the net contact force the disks exert on each wall in the last
+// step (force; zero before the first step) into `f` as `fx0, fy0, fx1,
+// fy1, ...` in wall order; `len` must be exactly `2 * n_walls`
+// (`DEM2D_STATUS_LENGTH_MISMATCH` otherwise; nothing written). The force
+// is recorded only: walls move at their set velocities whatever it is.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_get_wall_forces(struct dem2d_scene *scene, double *f, size_t len);
+
+// Copies the touching disk-wall contacts of the last step's force
+// evaluation (none before the first step), in the scene's order of wall
+// pairs: `disks` gets each contact's disk id (as `dem2d_scene_add_disk`
+// gave it), `walls` its wall index, `points` `2 n` values, the contact
+// point `(x, y)` (the middle of the overlap), `normals` `2 n` values, the
+// unit normal from the wall towards the disk's centre, and `forces` `2 n`
+// values, the force `(fx, fy)` of the wall on the disk (the disk's on the
+// wall is its opposite). `capacity` is the number of contacts each array
+// holds (`disks` and `walls` `capacity` values, the others `2 capacity`).
+// `*n_contacts` always receives the count once the arguments are valid;
+// when it exceeds `capacity` the call returns
+// `DEM2D_STATUS_BUFFER_TOO_SMALL` and writes nothing else (a size query:
+// NULL arrays with capacity 0). The arrays must not overlap
+// (`DEM2D_STATUS_INVALID_ARGUMENT`, nothing written).
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_get_wall_contacts(struct dem2d_scene *scene,
+                                           uint32_t *disks,
+                                           uint32_t *walls,
+                                           double *points,
+                                           double *normals,
+                                           double *forces,
+                                           size_t capacity,
+                                           size_t *n_contacts);
+
+// The average stress from the wall contacts of the last step over a
+// domain of `area` (length^2; the volume is `area * thickness`), row-major
+// into `sigma[4]`, tension positive (force / length^2): `sigma = (1 / V)
+// sum (x_c - o) (x) f_c` over the touching wall contacts, `x_c` the
+// contact point, `f_c` the wall's force on the disk, `o = (origin_x,
+// origin_y)`. For walls that enclose the disks in static equilibrium
+// without gravity the forces sum to zero, the origin drops out and this
+// equals `dem2d_scene_stress_in_area` over the same area.
+//
+// Errors (nothing written): a non-finite origin or area
+// `DEM2D_STATUS_NON_FINITE_INPUT`; an area <= 0
+// `DEM2D_STATUS_NON_POSITIVE_VALUE`.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_wall_stress(struct dem2d_scene *scene,
+                                     double origin_x,
+                                     double origin_y,
+                                     double area,
+                                     double *sigma);
+
+// The average stress from every contact of the last step (Love-Weber)
+// over a domain of `area` that the walls enclose (length^2; the volume is
+// `area * thickness`), row-major into `sigma[4]`, tension positive
+// (force / length^2): the disk-disk terms of `dem2d_scene_stress` and, for
+// each wall contact, `-(x_i - x_c) (x) f_c` (from the contact point to the
+// disk's centre, counted once); no kinetic term.
+//
+// Errors (nothing written): a non-finite area
+// `DEM2D_STATUS_NON_FINITE_INPUT`; an area <= 0
+// `DEM2D_STATUS_NON_POSITIVE_VALUE`.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_stress_in_area(struct dem2d_scene *scene, double area, double *sigma);
 
 #ifdef __cplusplus
 }  // extern "C"

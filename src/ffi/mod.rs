@@ -16,18 +16,20 @@ mod kernels;
 mod scene;
 mod types;
 mod voidcell;
+mod walls;
 
 pub use kernels::*;
 pub use scene::*;
 pub use types::*;
 pub use voidcell::*;
+pub use walls::*;
 
 use crate::status::Status;
 
 /// Major version of the library, as in `Cargo.toml`.
 pub const DEM2D_VERSION_MAJOR: u32 = 0;
 /// Minor version of the library, as in `Cargo.toml`.
-pub const DEM2D_VERSION_MINOR: u32 = 1;
+pub const DEM2D_VERSION_MINOR: u32 = 2;
 /// Patch version of the library, as in `Cargo.toml`.
 pub const DEM2D_VERSION_PATCH: u32 = 0;
 
@@ -123,6 +125,7 @@ mod tests {
             include_str!("scene.rs"),
             include_str!("kernels.rs"),
             include_str!("voidcell.rs"),
+            include_str!("walls.rs"),
         ];
         let mut seen = 0;
         for src in files {
@@ -140,7 +143,7 @@ mod tests {
                 seen += 1;
             }
         }
-        assert!(seen >= 28, "only {seen} functions found");
+        assert!(seen >= 39, "only {seen} functions found");
     }
 
     #[test]

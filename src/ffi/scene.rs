@@ -352,7 +352,11 @@ pub unsafe extern "C" fn dem2d_scene_init_in(
 }
 
 /// A live handle, or `InvalidHandle` / `NullPointer`.
-unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
+///
+/// # Safety
+/// A non-null `s` must point to a handle from `dem2d_scene_new` or
+/// `dem2d_scene_init_in` (released or not), not used elsewhere meanwhile.
+pub(super) unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
     // SAFETY: per the callers' contracts, a non-null `s` points to a handle.
     let h = unsafe { s.as_mut().ok_or(Status::NullPointer)? };
     if h.magic != MAGIC {
