@@ -365,6 +365,178 @@ fn voidcell_file_in_c_matches_rust_bit_for_bit() {
     );
 }
 
+/// A hexagon of segment walls squeezed by its ends' velocities, then held,
+/// through the C ABI: the walls, positions, wall forces, wall contacts and
+/// both stresses are those of the same scene through the Rust API, bit for
+/// bit. The program itself checks that the two stresses agree at
+/// equilibrium and that its bad input (NULL, NaN, a bad index, a line given
+/// two end velocities, a small buffer, a ninth wall) is refused with the
+/// documented code and nothing written.
+#[test]
+fn walled_box_in_c_matches_rust_bit_for_bit() {
+    let out = run(&compile("walled_box.c", false));
+    assert!(out.contains("bad input refused"), "{out}");
+    let hex = |prefix: &str| -> Vec<Vec<u64>> {
+        out.lines()
+            .filter(|l| l.split_whitespace().next() == Some(prefix))
+            .map(|l| {
+                l.split_whitespace()
+                    .skip(1)
+                    .map(|w| {
+                        if w.starts_with("0x") || w.starts_with("-0x") {
+                            parse_hex_float(w).to_bits()
+                        } else if w == "inf" {
+                            f64::INFINITY.to_bits()
+                        } else {
+                            w.parse::<u64>().unwrap()
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+
+    use dem2d::cell::Cell;
+    use dem2d::contact::LinearCoulomb;
+    use dem2d::geom::{Mat2, Vec2};
+    use dem2d::integrate::Damping;
+    use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
+    use dem2d::wall::Wall;
+    const SIDES: usize = 6;
+    const RATE: f64 = 0.13;
+    let mut p = StepParams::new(ContactModel::LinearCoulomb(LinearCoulomb {
+        kn: 1.0e4,
+        kt: 1.0e4,
+        mu: 0.3,
+        damping_ratio: 0.2,
+    }));
+    p.damping = Damping {
+        local: 0.1,
+        viscous: 0.0,
+    };
+    p.skin = 0.1;
+    let mut sc = Scene::new(
+        Capacities::for_particles(40),
+        p,
+        Cell::open_box(-5.0, -5.0, 5.0, 5.0),
+    )
+    .unwrap();
+    let r = 4.0;
+    let h = 2.0 * 3f64.sqrt();
+    let vertex = [
+        Vec2::new(r, 0.0),
+        Vec2::new(0.5 * r, h),
+        Vec2::new(-0.5 * r, h),
+        Vec2::new(-r, 0.0),
+        Vec2::new(-0.5 * r, -h),
+        Vec2::new(0.5 * r, -h),
+    ];
+    for k in 0..SIDES {
+        let w = Wall::segment(vertex[k], vertex[(k + 1) % SIDES]).unwrap();
+        assert_eq!(sc.add_wall(w).unwrap(), k);
+    }
+    let floor = Wall::new(Vec2::new(0.0, -4.5), Vec2::new(0.0, 3.0)).unwrap();
+    assert_eq!(sc.add_wall(floor).unwrap(), SIDES);
+    let mut seed: u64 = 7;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / 9007199254740992.0 * 2.0 - 1.0
+    };
+    for j in 0..5 {
+        for i in 0..7 {
+            let (x, y) = (-3.6 + 1.2 * i as f64, -2.4 + 1.2 * j as f64);
+            let rad = 0.5 * (1.0 + 0.04 * rnd());
+            let vx = 0.05 * rnd();
+            let vy = 0.05 * rnd();
+            if x.abs() + 0.6 + 0.5774 * y.abs() >= r {
+                continue;
+            }
+            let id = sc
+                .add_disk(&Disk::at_rest(Vec2::new(x, y), rad, 1.0))
+                .unwrap();
+            sc.set_motion(id as usize, Vec2::new(vx, vy), 0.0).unwrap();
+        }
+    }
+    let dt = sc.critical_time_step() * 0.1;
+    for k in 0..SIDES {
+        let (a, b) = (vertex[k], vertex[(k + 1) % SIDES]);
+        sc.set_wall_end_velocities(k, a * -RATE, b * -RATE).unwrap();
+    }
+    for _ in 0..3000 {
+        sc.step(dt).unwrap();
+    }
+    for k in 0..SIDES {
+        sc.set_wall_velocity(k, Vec2::zeros()).unwrap();
+    }
+    sc.run(dt, 4000).unwrap();
+
+    // The walls, in index order, and the hexagon's area from them.
+    let walls = hex("wall");
+    assert_eq!(walls.len(), SIDES + 1);
+    for (k, (c, w)) in walls.iter().zip(sc.walls()).enumerate() {
+        let (end, end_v) = if w.is_segment() {
+            (w.end, w.end_velocity)
+        } else {
+            (w.point, w.velocity)
+        };
+        let want = bits(&[
+            w.point.x,
+            w.point.y,
+            end.x,
+            end.y,
+            w.normal.x,
+            w.normal.y,
+            w.velocity.x,
+            w.velocity.y,
+            end_v.x,
+            end_v.y,
+            w.length,
+        ]);
+        assert_eq!(c[0], k as u64);
+        assert_eq!(c[1..], want[..], "wall {k}");
+    }
+    let mut area = 0.0;
+    for k in 0..SIDES {
+        let (a, b) = (sc.walls()[k].point, sc.walls()[(k + 1) % SIDES].point);
+        area += a.x * b.y - b.x * a.y;
+    }
+    let area = 0.5 * area;
+    assert_eq!(hex("area"), [bits(&[area])]);
+
+    let mut xy = vec![0.0; 2 * sc.len()];
+    for (id, x) in sc.ids().iter().zip(sc.positions()) {
+        xy[2 * *id as usize] = x.x;
+        xy[2 * *id as usize + 1] = x.y;
+    }
+    assert_eq!(hex("positions"), [bits(&xy)]);
+
+    let f: Vec<f64> = sc.wall_forces().iter().flat_map(|v| [v.x, v.y]).collect();
+    assert_eq!(hex("wall_forces"), [bits(&f)]);
+
+    let touches: Vec<Vec<u64>> = sc
+        .wall_touches()
+        .map(|t| {
+            let mut v = vec![sc.ids()[t.disk] as u64, t.wall as u64];
+            v.extend(bits(&[
+                t.point.x, t.point.y, t.normal.x, t.normal.y, t.force.x, t.force.y,
+            ]));
+            v
+        })
+        .collect();
+    assert!(touches.len() >= 6, "the squeeze must load the walls");
+    assert_eq!(hex("touch"), touches);
+
+    let rows = |m: Mat2| bits(&[m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]]);
+    assert_eq!(
+        hex("wall_stress"),
+        [rows(sc.wall_stress(Vec2::zeros(), area))]
+    );
+    assert_eq!(hex("contact_stress"), [rows(sc.stress_in_area(area))]);
+}
+
 /// Compiler and linker flags of the MPI installation LIGGGHTS was built
 /// with, or `None` when there is no `mpicxx`.
 fn mpi_flags() -> Option<(Vec<String>, Vec<String>)> {
