@@ -352,7 +352,11 @@ pub unsafe extern "C" fn dem2d_scene_init_in(
 }
 
 /// A live handle, or `InvalidHandle` / `NullPointer`.
-unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
+///
+/// # Safety
+/// A non-null `s` must point to a handle from `dem2d_scene_new` or
+/// `dem2d_scene_init_in` (released or not), not used elsewhere meanwhile.
+pub(super) unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
     // SAFETY: per the callers' contracts, a non-null `s` points to a handle.
     let h = unsafe { s.as_mut().ok_or(Status::NullPointer)? };
     if h.magic != MAGIC {
@@ -363,8 +367,11 @@ unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
 
 /// Adds a disk at rest at `(x, y)` with `radius` and `density`; `*id`
 /// receives its identifier (0, 1, 2, ... in insertion order; `id` may be
-/// NULL). Non-finite values: `DEM2D_STATUS_NON_FINITE_INPUT`; radius or
-/// density <= 0: `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
+/// NULL). Its mass is `m = density * pi * radius^2 * thickness` (the
+/// configuration's `thickness`: `density` is per volume) and its moment of
+/// inertia `m * radius^2 / 2`, a uniform disk's. Non-finite values:
+/// `DEM2D_STATUS_NON_FINITE_INPUT`; radius or density <= 0:
+/// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
 /// `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
 /// one scene.
 ///
