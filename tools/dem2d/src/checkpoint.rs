@@ -10,19 +10,19 @@ use dem2d::scene::{checkpoint_checksum as fnv1a, Scene};
 const MAGIC: &[u8; 8] = b"DEM2DRUN";
 const VERSION: u32 = 1;
 
-struct W(Vec<u8>);
+pub(crate) struct W(pub(crate) Vec<u8>);
 
 impl W {
-    fn u64(&mut self, v: u64) {
+    pub(crate) fn u64(&mut self, v: u64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn f(&mut self, v: Real) {
+    pub(crate) fn f(&mut self, v: Real) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    fn m(&mut self, m: &Mat2) {
+    pub(crate) fn m(&mut self, m: &Mat2) {
         m.iter().for_each(|v| self.f(*v));
     }
-    fn bytes(&mut self, b: &[u8]) {
+    pub(crate) fn bytes(&mut self, b: &[u8]) {
         self.u64(b.len() as u64);
         self.0.extend_from_slice(b);
     }
@@ -35,10 +35,10 @@ impl W {
     }
 }
 
-struct R<'b>(&'b [u8], usize);
+pub(crate) struct R<'b>(pub(crate) &'b [u8], pub(crate) usize);
 
 impl R<'_> {
-    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+    pub(crate) fn take(&mut self, n: usize) -> Result<&[u8], String> {
         let b = self
             .0
             .get(self.1..self.1 + n)
@@ -46,24 +46,24 @@ impl R<'_> {
         self.1 += n;
         Ok(b)
     }
-    fn u64(&mut self) -> Result<u64, String> {
+    pub(crate) fn u64(&mut self) -> Result<u64, String> {
         Ok(u64::from_le_bytes(
             self.take(8)?.try_into().expect("8 bytes"),
         ))
     }
-    fn f(&mut self) -> Result<Real, String> {
+    pub(crate) fn f(&mut self) -> Result<Real, String> {
         Ok(Real::from_le_bytes(
             self.take(8)?.try_into().expect("8 bytes"),
         ))
     }
-    fn m(&mut self) -> Result<Mat2, String> {
+    pub(crate) fn m(&mut self) -> Result<Mat2, String> {
         let mut m = Mat2::zeros();
         for v in m.iter_mut() {
             *v = self.f()?;
         }
         Ok(m)
     }
-    fn bytes(&mut self) -> Result<&[u8], String> {
+    pub(crate) fn bytes(&mut self) -> Result<&[u8], String> {
         let n = self.u64()? as usize;
         self.take(n)
     }

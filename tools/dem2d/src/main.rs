@@ -19,6 +19,7 @@ mod study;
 mod sweep;
 mod walled;
 mod walled_charts;
+mod walled_checkpoint;
 mod walled_file;
 
 use experiment::{Loading, Observer};
@@ -214,7 +215,7 @@ fn real_main(args: &[String]) -> Result<(), String> {
                 if let Some(o) = out {
                     wf.output = o.display().to_string();
                 }
-                run_walled(&wf, force, quiet)
+                run_walled(&wf, force, quiet, every, stop_after)
             }
             "scene" => {
                 print!("{}", wf.to_toml());
@@ -361,6 +362,24 @@ fn run(
 fn resume_run(dir: &Path, stop_after: Option<u64>, quiet: bool) -> Result<(), String> {
     let text = std::fs::read_to_string(dir.join("scene.toml"))
         .map_err(|e| format!("{}: {e}", dir.join("scene.toml").display()))?;
+    if scene_kind(&text)? == "walled" {
+        let mut wf = WalledFile::parse(&text)?;
+        // The folder may have moved since the run started.
+        wf.output = dir.display().to_string();
+        let bytes = std::fs::read(dir.join("checkpoint.bin"))
+            .map_err(|e| format!("{}: {e}", dir.join("checkpoint.bin").display()))?;
+        let l = walled_checkpoint::decode(&wf, &bytes)?;
+        if !quiet {
+            walled_banner(&wf);
+            println!("resuming after increment {}", l.run.done);
+        }
+        let mut bar = Bar {
+            bar: None,
+            quiet,
+            t0: Instant::now(),
+        };
+        return shear_walled(&wf, l, &mut bar, 100, stop_after, quiet);
+    }
     let sf = SceneFile::parse(&text)?;
     let bytes = std::fs::read(dir.join("checkpoint.bin"))
         .map_err(|e| format!("{}: {e}", dir.join("checkpoint.bin").display()))?;
@@ -635,51 +654,83 @@ fn scene_kind(text: &str) -> Result<String, String> {
     }
 }
 
-fn run_walled(wf: &WalledFile, force: bool, quiet: bool) -> Result<(), String> {
+fn walled_banner(wf: &WalledFile) {
+    println!(
+        "dem2d {}: walled specimen of Li et al., mu = {}, {}-gon of {:.3e} m^2, output in {}",
+        env!("CARGO_PKG_VERSION"),
+        wf.contact.mu,
+        wf.sides(),
+        wf.specimen.area,
+        wf.output
+    );
+}
+
+fn run_walled(
+    wf: &WalledFile,
+    force: bool,
+    quiet: bool,
+    every: u64,
+    stop_after: Option<u64>,
+) -> Result<(), String> {
     let t0 = Instant::now();
+    let dir = PathBuf::from(&wf.output);
+    prepare_output(&dir, force)?;
+    output::write(&dir, "scene.toml", &wf.to_toml())
+        .map_err(|e| format!("writing into {}: {e}", dir.display()))?;
     if !quiet {
-        println!(
-            "dem2d {}: walled specimen of Li et al., mu = {}, {}-gon of {:.3e} m^2, output in {}",
-            env!("CARGO_PKG_VERSION"),
-            wf.contact.mu,
-            wf.sides(),
-            wf.specimen.area,
-            wf.output
-        );
+        walled_banner(wf);
     }
     let mut bar = Bar {
         bar: None,
         quiet,
         t0,
     };
-    prepare_output(Path::new(&wf.output), force)?;
-    let o = run_walled_into(wf, quiet, &mut bar)?;
+    let l = walled::prepare(wf, &mut bar)?;
+    shear_walled(wf, l, &mut bar, every, stop_after, quiet)
+}
+
+/// Shears a prepared or resumed walled run with checkpoints, and writes
+/// its outputs when it ends.
+fn shear_walled(
+    wf: &WalledFile,
+    l: walled::WalledLoading,
+    obs: &mut dyn experiment::Observer,
+    every: u64,
+    stop_after: Option<u64>,
+    quiet: bool,
+) -> Result<(), String> {
+    let dir = PathBuf::from(&wf.output);
+    let mut ckpt = checkpoint_writer(&dir);
+    let mut ctl = walled::Control {
+        on_checkpoint: &mut ckpt,
+        checkpoint_every: every,
+        stop_after,
+    };
+    let Some(o) = walled::shear(wf, l, obs, &mut ctl)? else {
+        if !quiet {
+            println!(
+                "checkpoint in {}; continue with: dem2d run --resume {}",
+                dir.display(),
+                dir.display()
+            );
+        }
+        return Ok(());
+    };
+    let summary = write_walled(wf, &o)?;
     if !quiet {
-        let text = std::fs::read_to_string(Path::new(&wf.output).join("summary.txt"))
-            .map_err(|e| format!("{}: {e}", wf.output))?;
-        print!("{text}");
+        print!("{summary}");
     }
-    drop(o);
     Ok(())
 }
 
-/// Runs one walled specimen into its (prepared) output folder and writes
-/// its files; returns the outcome.
-fn run_walled_into(
-    wf: &WalledFile,
-    _quiet: bool,
-    obs: &mut dyn experiment::Observer,
-) -> Result<walled::WalledOutcome, String> {
+/// Writes a finished walled run's files into its output folder; returns
+/// the summary.
+fn write_walled(wf: &WalledFile, o: &walled::WalledOutcome) -> Result<String, String> {
     let dir = PathBuf::from(&wf.output);
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
-    output::write(&dir, "scene.toml", &wf.to_toml()).map_err(io)?;
-    let t0 = Instant::now();
-    let o = walled::run(wf, obs)?;
-    let wall = t0.elapsed().as_secs_f64();
-    output::write(&dir, "series.csv", &walled::series_csv(&o)).map_err(io)?;
+    output::write(&dir, "series.csv", &walled::series_csv(o)).map_err(io)?;
     let label = format!("mu = {}", wf.contact.mu);
-    walled_charts::response(&[(label, &o)], &dir.join("response.svg"))?;
+    walled_charts::response(&[(label, o)], &dir.join("response.svg"))?;
     walled_charts::force_chains(
         &o.networks[0],
         &format!("Contact forces before shearing, mu = {}", wf.contact.mu),
@@ -694,8 +745,23 @@ fn run_walled_into(
         ),
         &dir.join("force_chains_final.svg"),
     )?;
-    let summary = walled::summary(wf, &o, wall);
+    let summary = walled::summary(wf, o, o.seconds.iter().sum());
     output::write(&dir, "summary.txt", &summary).map_err(io)?;
+    Ok(summary)
+}
+
+/// Runs one walled specimen into its output folder (created) and writes
+/// its files, without checkpoints; returns the outcome (the sweep's job).
+fn run_walled_into(
+    wf: &WalledFile,
+    obs: &mut dyn experiment::Observer,
+) -> Result<walled::WalledOutcome, String> {
+    let dir = PathBuf::from(&wf.output);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    output::write(&dir, "scene.toml", &wf.to_toml())
+        .map_err(|e| format!("writing into {}: {e}", dir.display()))?;
+    let o = walled::run(wf, obs)?;
+    write_walled(wf, &o)?;
     Ok(o)
 }
 

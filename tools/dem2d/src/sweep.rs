@@ -104,8 +104,9 @@ pub fn run(
     let log = Arc::new(Mutex::new(Vec::new()));
     // Largest specimens first (the dodecagon of mu = 10 holds the loosest
     // packing and shears longest), so the last job to start is a short one.
+    // Workers take from the end of the queue: sort by increasing friction.
     let mut order: Vec<usize> = (0..scenes.len()).collect();
-    order.sort_by(|&a, &b| scenes[b].contact.mu.total_cmp(&scenes[a].contact.mu));
+    order.sort_by(|&a, &b| scenes[a].contact.mu.total_cmp(&scenes[b].contact.mu));
     let queue = Arc::new(Mutex::new(order));
     let results: Arc<Mutex<Vec<Option<Outcome>>>> =
         Arc::new(Mutex::new((0..scenes.len()).map(|_| None).collect()));
@@ -130,8 +131,8 @@ pub fn run(
                     log: Arc::clone(&log),
                 };
                 let t = Instant::now();
-                let r = crate::run_walled_into(wf, true, &mut line)
-                    .map(|o| (o, t.elapsed().as_secs_f64()));
+                let r =
+                    crate::run_walled_into(wf, &mut line).map(|o| (o, t.elapsed().as_secs_f64()));
                 results.lock().expect("results")[k] = Some(r);
             });
         }

@@ -6,12 +6,13 @@ use crate::experiment::Observer;
 use crate::walled_file::WalledFile;
 use dem2d::cell::Cell;
 use dem2d::contact::LinearCoulomb;
+use dem2d::fabric::WalledStatistics;
 use dem2d::geom::{Real, Vec2};
 use dem2d::integrate::Damping;
 use dem2d::protocol::walled::{
     consolidate, deposit, disk_inside, place_in_rectangle, rectangle_grid, regular_polygon,
-    uniform_diameters, Consolidation, Settling, ShearRecord, ShearRun, Shearing, Specimen,
-    WallReport, MAX_SIDES,
+    uniform_diameters, Consolidation, SettleReport, Settling, ShearRecord, ShearRun, Shearing,
+    Specimen, WallReport, MAX_SIDES,
 };
 use dem2d::protocol::{Equilibrium, Servo};
 use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
@@ -112,7 +113,7 @@ pub struct WalledOutcome {
     /// Disks deposited.
     pub deposited: usize,
     /// How the deposition ended.
-    pub deposition: dem2d::protocol::walled::SettleReport,
+    pub deposition: SettleReport,
     /// Disks kept by the trim.
     pub kept: usize,
     /// Sides of the polygon.
@@ -134,7 +135,7 @@ pub struct WalledOutcome {
     /// The force network before and after shearing.
     pub networks: [Network; 2],
     /// The void cells' statistics before and after shearing.
-    pub cells: [dem2d::fabric::WalledStatistics; 2],
+    pub cells: [WalledStatistics; 2],
 }
 
 fn law(wf: &WalledFile) -> ContactModel {
@@ -167,7 +168,8 @@ fn extent(v: &[Vec2]) -> (Vec2, Vec2) {
 }
 
 /// Runs the whole experiment.
-pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, String> {
+/// Deposition, trimming and consolidation: the specimen ready to shear.
+pub fn prepare(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledLoading, String> {
     let p = &wf.particles;
     let mean_d = 0.5 * (p.d_min + p.d_max);
     let mean_area =
@@ -335,12 +337,7 @@ pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, Str
             .map_err(err("adding a disk"))?;
     }
     let spec = Specimen::add_to(&mut sc, &poly).map_err(err("specimen walls"))?;
-    let eq = Equilibrium {
-        unbalanced_ratio: wf.equilibrium.unbalanced_ratio,
-        stress_tolerance: wf.equilibrium.stress_tolerance,
-        min_steps: wf.equilibrium.min_steps,
-        max_steps: wf.equilibrium.max_steps,
-    };
+    let eq = equilibrium(wf);
     let k = &wf.consolidation;
     let cons = Consolidation {
         pressure: k.pressure,
@@ -376,37 +373,144 @@ pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, Str
     let before = Network::capture(&sc, &spec);
     let cells_before = cell_statistics(&sc)?;
 
-    // 4. Shearing at constant p.
-    let h = &wf.shearing;
-    let program = Shearing {
-        increment: h.increment,
-        apply_steps: h.apply_steps,
+    // 4. Shearing at constant p: its program and reference state.
+    let run = ShearRun::start(&sc, spec, program(wf), k.pressure).map_err(err("shearing start"))?;
+    let series = vec![run.record(&sc, 0, 0, consolidated.converged)];
+    Ok(WalledLoading {
+        scene: sc,
+        caps,
+        run,
+        series,
+        before,
+        meta: Meta {
+            deposited: n0,
+            deposition: settled,
+            kept,
+            consolidation: consolidated,
+            void_ratio,
+            coordination,
+            dt: (dt, dt_crit),
+            seconds: [t_dep, t_cons, 0.0],
+            steps: [settled.steps, consolidated.steps, 0],
+            cells_before,
+        },
+    })
+}
+
+/// The shearing program of a scene file.
+pub fn program(wf: &WalledFile) -> Shearing {
+    let eq = equilibrium(wf);
+    Shearing {
+        increment: wf.shearing.increment,
+        apply_steps: wf.shearing.apply_steps,
         servo: Servo {
-            gain: h.servo_gain,
-            max_strain_per_step: k.max_strain_per_step,
+            gain: wf.shearing.servo_gain,
+            max_strain_per_step: wf.consolidation.max_strain_per_step,
         },
         equilibrium: eq,
+    }
+}
+
+fn equilibrium(wf: &WalledFile) -> Equilibrium {
+    Equilibrium {
+        unbalanced_ratio: wf.equilibrium.unbalanced_ratio,
+        stress_tolerance: wf.equilibrium.stress_tolerance,
+        min_steps: wf.equilibrium.min_steps,
+        max_steps: wf.equilibrium.max_steps,
+    }
+}
+
+/// What the run knows before shearing, and keeps to its end.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Meta {
+    /// Disks deposited.
+    pub deposited: usize,
+    /// How the deposition ended.
+    pub deposition: SettleReport,
+    /// Disks kept by the trim.
+    pub kept: usize,
+    /// How the consolidation ended.
+    pub consolidation: WallReport,
+    /// Void ratio before shearing.
+    pub void_ratio: Real,
+    /// Coordination before shearing.
+    pub coordination: Real,
+    /// Time step (s) and the pair critical step it is a fraction of.
+    pub dt: (Real, Real),
+    /// Wall-clock seconds of deposition, consolidation and shearing so far.
+    pub seconds: [f64; 3],
+    /// Steps of deposition, consolidation and shearing so far.
+    pub steps: [u64; 3],
+    /// The void cells' statistics before shearing.
+    pub cells_before: WalledStatistics,
+}
+
+/// A walled run during its shearing: everything a checkpoint holds.
+pub struct WalledLoading {
+    /// The specimen.
+    pub scene: Scene<'static>,
+    /// The specimen scene's capacities (a resumed scene needs the same).
+    pub caps: Capacities,
+    /// The shearing test's program, reference and progress.
+    pub run: ShearRun,
+    /// Records so far, from the consolidated state (row 0).
+    pub series: Vec<ShearRecord>,
+    /// The force network before shearing.
+    pub before: Network,
+    /// What came before the shearing.
+    pub meta: Meta,
+}
+
+/// Checkpoints and an early stop during the shearing.
+pub struct Control<'c> {
+    /// Called with each checkpoint's bytes.
+    pub on_checkpoint: &'c mut dyn FnMut(&[u8]) -> Result<(), String>,
+    /// A checkpoint every this many increments (0: never).
+    pub checkpoint_every: u64,
+    /// Stop with a checkpoint after this increment.
+    pub stop_after: Option<u64>,
+}
+
+/// Runs the whole experiment without checkpoints.
+pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, String> {
+    let mut never = |_: &[u8]| Ok(());
+    let mut ctl = Control {
+        on_checkpoint: &mut never,
+        checkpoint_every: 0,
+        stop_after: None,
     };
-    let mut run = ShearRun::start(&sc, spec, program, k.pressure).map_err(err("shearing start"))?;
-    let mut series = vec![run.record(&sc, 0, 0, consolidated.converged)];
+    let l = prepare(wf, obs)?;
+    Ok(shear(wf, l, obs, &mut ctl)?.expect("no stop was asked for"))
+}
+
+/// Shears `l` to the final strain (or to `ctl.stop_after`: `None`).
+pub fn shear(
+    wf: &WalledFile,
+    mut l: WalledLoading,
+    obs: &mut dyn Observer,
+    ctl: &mut Control,
+) -> Result<Option<WalledOutcome>, String> {
+    let h = &wf.shearing;
+    let dt = l.meta.dt.0;
     let t2 = Instant::now();
     let per_mille = (1000.0 * h.final_strain).round() as u64;
     obs.phase("shearing (eps_q per mille)", per_mille);
-    let mut shear_steps = 0u64;
     // eps_q grows by about twice the increment when the volume changes
     // little; the cap stops a specimen that would never get there.
     let cap = (4.0 * h.final_strain / h.increment).ceil() as u64;
-    while series.last().map(|r| r.eps_q).unwrap_or(0.0) < h.final_strain {
-        if run.done >= cap {
+    let mut since = 0u64;
+    while l.series.last().map(|r| r.eps_q).unwrap_or(0.0) < h.final_strain {
+        if l.run.done >= cap {
             return Err(format!(
                 "shearing: eps_q reached only {:.4} after {cap} increments",
-                series.last().map(|r| r.eps_q).unwrap_or(0.0)
+                l.series.last().map(|r| r.eps_q).unwrap_or(0.0)
             ));
         }
-        let rec = run
-            .increment(&mut sc, dt)
+        let rec = l
+            .run
+            .increment(&mut l.scene, dt)
             .map_err(err("shearing increment"))?;
-        shear_steps += rec.steps;
+        l.meta.steps[2] += rec.steps;
         obs.tick(
             ((1000.0 * rec.eps_q).floor().max(0.0) as u64).min(per_mille),
             &format!(
@@ -417,35 +521,59 @@ pub fn run(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledOutcome, Str
                 if rec.converged { "" } else { ", not converged" }
             ),
         );
-        series.push(rec);
+        l.series.push(rec);
+        since += 1;
+        let stop = ctl.stop_after == Some(rec.index);
+        if (ctl.checkpoint_every > 0 && since >= ctl.checkpoint_every) || stop {
+            l.meta.seconds[2] += t2.elapsed().as_secs_f64();
+            (ctl.on_checkpoint)(&crate::walled_checkpoint::encode(&l)?)?;
+            l.meta.seconds[2] -= t2.elapsed().as_secs_f64();
+            since = 0;
+        }
+        if stop {
+            obs.finish(&format!(
+                "stopped after increment {} with a checkpoint",
+                rec.index
+            ));
+            return Ok(None);
+        }
     }
-    let t_shear = t2.elapsed().as_secs_f64();
-    let last = series.last().expect("a record");
+    l.meta.seconds[2] += t2.elapsed().as_secs_f64();
+    let last = l.series.last().expect("a record");
     obs.finish(&format!(
         "{} increments to eps_q = {:.2} %: eta = {:.3}, eps_v = {:.3} %, {} reached the step cap",
-        run.done,
+        l.run.done,
         100.0 * last.eps_q,
         last.measures.eta,
         100.0 * last.eps_v,
-        series[1..].iter().filter(|r| !r.converged).count()
+        l.series[1..].iter().filter(|r| !r.converged).count()
     ));
-    let after = Network::capture(&sc, &run.specimen);
-    let cells_after = cell_statistics(&sc)?;
-    Ok(WalledOutcome {
-        deposited: n0,
-        deposition: settled,
-        kept,
-        sides: spec.sides,
-        consolidation: consolidated,
-        void_ratio,
-        coordination,
-        series,
-        dt: (dt, dt_crit),
-        seconds: [t_dep, t_cons, t_shear],
-        steps: [settled.steps, consolidated.steps, shear_steps],
-        networks: [before, after],
-        cells: [cells_before, cells_after],
-    })
+    let after = Network::capture(&l.scene, &l.run.specimen);
+    let cells_after = cell_statistics(&l.scene)?;
+    let m = l.meta;
+    Ok(Some(WalledOutcome {
+        deposited: m.deposited,
+        deposition: m.deposition,
+        kept: m.kept,
+        sides: l.run.specimen.sides,
+        consolidation: m.consolidation,
+        void_ratio: m.void_ratio,
+        coordination: m.coordination,
+        series: l.series,
+        dt: m.dt,
+        seconds: m.seconds,
+        steps: m.steps,
+        networks: [l.before, after],
+        cells: [m.cells_before, cells_after],
+    }))
+}
+
+/// A fresh, empty specimen scene of the scene file with capacities
+/// `caps`, for a checkpoint to be restored into.
+pub fn empty_specimen(wf: &WalledFile, caps: Capacities) -> Result<Scene<'static>, String> {
+    let mut params = StepParams::new(law(wf));
+    params.thickness = wf.particles.thickness;
+    Scene::new(caps, params, Cell::open_box(0.0, 0.0, 1.0, 1.0)).map_err(err("specimen scene"))
 }
 
 /// The shearing series as CSV: strains (compression positive, Li's sign),

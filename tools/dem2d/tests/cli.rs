@@ -353,3 +353,96 @@ fn walled_scene_errors_name_the_field_and_write_nothing() {
         assert!(!out.exists(), "{text}: wrote {}", out.display());
     }
 }
+
+#[test]
+fn a_tiny_sweep_runs_each_friction_and_writes_the_table() {
+    let dir = tmp("sweep");
+    let scene = dir.join("walled.toml");
+    std::fs::write(&scene, TINY_WALLED).unwrap();
+    let out = dir.join("out");
+    let o = dem2d()
+        .args([
+            "sweep",
+            scene.to_str().unwrap(),
+            "--mu",
+            "0,0.5",
+            "--jobs",
+            "2",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (head, rows) = csv(&out.join("sweep.csv"));
+    assert_eq!(rows.len(), 2);
+    let mu = head.iter().position(|h| h == "mu").unwrap();
+    let e = head
+        .iter()
+        .position(|h| h == "void_ratio_before_shearing")
+        .unwrap();
+    assert_eq!((rows[0][mu], rows[1][mu]), (0.0, 0.5));
+    for r in &rows {
+        assert!(r[e] > 0.05 && r[e] < 0.6, "void ratio {}", r[e]);
+    }
+    for f in [
+        "mu_0/series.csv",
+        "mu_0.5/series.csv",
+        "response.svg",
+        "void_ratio.svg",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    // A bad friction list is refused before anything runs.
+    let bad = dem2d()
+        .args([
+            "sweep",
+            "--mu",
+            "0,-1",
+            "--out",
+            dir.join("bad").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--mu"));
+    assert!(!dir.join("bad").exists());
+}
+
+#[test]
+fn a_stopped_walled_run_resumes_bit_for_bit() {
+    let dir = tmp("walled-resume");
+    let scene = dir.join("walled.toml");
+    std::fs::write(&scene, TINY_WALLED).unwrap();
+    let whole = dir.join("whole");
+    assert!(run_scene(&scene, &whole, &[]).status.success());
+    let part = dir.join("part");
+    let o = run_scene(
+        &scene,
+        &part,
+        &["--stop-after", "4", "--checkpoint-every", "3"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(part.join("checkpoint.bin").exists());
+    assert!(!part.join("series.csv").exists());
+    let o = dem2d()
+        .args(["run", "--resume", part.to_str().unwrap(), "--quiet"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let a = std::fs::read_to_string(whole.join("series.csv")).unwrap();
+    let b = std::fs::read_to_string(part.join("series.csv")).unwrap();
+    assert_eq!(a, b, "the resumed series differs");
+    // A damaged checkpoint is refused with a clear message.
+    let mut bytes = std::fs::read(part.join("checkpoint.bin")).unwrap();
+    let k = bytes.len() / 2;
+    bytes[k] ^= 1;
+    std::fs::write(part.join("checkpoint.bin"), bytes).unwrap();
+    let o = dem2d()
+        .args(["run", "--resume", part.to_str().unwrap(), "--quiet"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("checksum"));
+}
