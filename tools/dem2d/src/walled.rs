@@ -285,28 +285,29 @@ pub fn prepare(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledLoading,
         }
     ));
 
-    // 2. Trim by the polygon, placed `margin` above the floor and centred.
-    let centre = Vec2::new(0.5 * box_w, margin - lo.y);
-    let poly: Vec<Vec2> = poly0.iter().map(|v| v + centre).collect();
-    let top = centre.y + hi.y;
-    // The deposit's surface over the polygon: the highest disk top in each
-    // column two mean diameters wide, averaged.
+    // 2. Trim by the polygon, centred across the box and between the floor
+    //    and the deposit's surface: the highest disk top in each column two
+    //    mean diameters wide over the polygon's width, averaged.
     let xs = dep.positions();
     let rs = dep.radii();
+    let x_left = 0.5 * box_w + lo.x;
     let ncol = ((pw / (2.0 * mean_d)).floor() as usize).max(1);
     let mut col_top = vec![0.0f64; ncol];
     for (xk, rk) in xs.iter().zip(rs) {
-        let c = ((xk.x - (centre.x + lo.x)) / (2.0 * mean_d)).floor();
+        let c = ((xk.x - x_left) / (2.0 * mean_d)).floor();
         if c >= 0.0 && (c as usize) < ncol {
             col_top[c as usize] = col_top[c as usize].max(xk.y + rk);
         }
     }
     let surface = col_top.iter().sum::<f64>() / ncol as f64;
-    if surface < top + 2.0 * mean_d {
+    let centre = Vec2::new(0.5 * box_w, 0.5 * surface - 0.5 * (lo.y + hi.y));
+    let clear = centre.y + lo.y;
+    if clear < 2.0 * mean_d {
         return Err(format!(
-            "deposition: the deposit's surface ({surface:.4e} m) lies less than two mean diameters above the polygon's top ({top:.4e} m); raise deposition.fraction"
+            "deposition: the deposit ({surface:.4e} m high) leaves the polygon only {clear:.3e} m clear of the floor and the surface, less than two mean diameters; raise deposition.fraction"
         ));
     }
+    let poly: Vec<Vec2> = poly0.iter().map(|v| v + centre).collect();
     let keep: Vec<usize> = (0..dep.len())
         .filter(|&k| disk_inside(&poly, xs[k], rs[k]))
         .collect();

@@ -92,10 +92,13 @@ pub struct Deposition {
     /// paper's "low damping": 0.1).
     pub local_damping: f64,
     /// Clear margin, in mean diameters, between the polygon and the box's
-    /// sides and floor and the deposit's surface (4).
+    /// sides, and planned between it and the floor and the deposit's
+    /// surface (4); the polygon is centred in the deposit, which must leave
+    /// it at least two mean diameters clear.
     pub margin: f64,
-    /// Packing fraction assumed to size the deposit (0.8): the box holds
-    /// enough disks to bury the polygon at it.
+    /// Packing fraction assumed to size the deposit (0.82, between the
+    /// frictional and the frictionless deposits'): the box holds enough
+    /// disks to bury the polygon at it.
     pub fraction: f64,
     /// Once the kinetic energy per disk falls below this fraction of the
     /// mean disk's m g d (1e-2: the disks have landed and the structure
@@ -193,7 +196,7 @@ impl Default for WalledFile {
                 gravity: 100.0,
                 local_damping: 0.1,
                 margin: 4.0,
-                fraction: 0.8,
+                fraction: 0.82,
                 quench_fraction: 1e-2,
                 kinetic_fraction: 1e-4,
                 unbalanced_ratio: 1e-2,
