@@ -133,6 +133,12 @@ pub fn run(
                 let t = Instant::now();
                 let r =
                     crate::run_walled_into(wf, &mut line).map(|o| (o, t.elapsed().as_secs_f64()));
+                if let Err(e) = &r {
+                    // Said at once, in the specimen's folder, not only at
+                    // the end of the sweep.
+                    let _ = std::fs::write(Path::new(&wf.output).join("error.txt"), e);
+                    line.finish(&format!("FAILED: {e}"));
+                }
                 results.lock().expect("results")[k] = Some(r);
             });
         }
