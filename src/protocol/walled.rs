@@ -548,6 +548,53 @@ pub struct ShearRecord {
     pub pressure_error: Real,
     /// Whether the equilibrium criterion was met within the step cap.
     pub converged: bool,
+    /// Contact-normal anisotropy `d^c` and its major direction (radians
+    /// from the x axis) of the disk-disk contacts (Li et al., eq. 3, Fig.
+    /// 4a); NaN when there are too few contacts for a fit.
+    pub contact_anisotropy: (Real, Real),
+    /// Force anisotropy `B^f` and its major direction (Li et al., eq. 2,
+    /// Fig. 4b), from the stress-force-fabric decomposition of the
+    /// disk-disk contacts.
+    pub force_anisotropy: (Real, Real),
+    /// Fraction of the touching disk-disk contacts that slide, `|f_t| >=
+    /// (1 - 1e-9) mu f_n` (0 for frictionless disks, whose contacts carry
+    /// no tangential force).
+    pub sliding_fraction: Real,
+}
+
+/// The contact-normal and force anisotropies of the disk-disk contacts,
+/// NaN where the decomposition refuses them.
+fn anisotropies(scene: &Scene, area: Real) -> ((Real, Real), (Real, Real)) {
+    let vol = area * scene.params().thickness;
+    match crate::fabric::stress_force_fabric(&scene.contacts(), vol) {
+        Ok(d) => (
+            (d.normal.anisotropy.magnitude, d.normal.anisotropy.direction),
+            (d.force.anisotropy.magnitude, d.force.anisotropy.direction),
+        ),
+        Err(_) => ((Real::NAN, Real::NAN), (Real::NAN, Real::NAN)),
+    }
+}
+
+/// Fraction of the disk-disk contacts with a normal force that slide.
+fn sliding_fraction(scene: &Scene) -> Real {
+    let mu = match scene.params().model {
+        crate::scene::ContactModel::LinearCoulomb(l) => l.mu,
+        crate::scene::ContactModel::Frictionless(_) => return 0.0,
+    };
+    let (mut n, mut sliding) = (0usize, 0usize);
+    for f in scene.pair_forces() {
+        if f[0] > 0.0 {
+            n += 1;
+            if f[1].abs() >= (1.0 - 1e-9) * mu * f[0] {
+                sliding += 1;
+            }
+        }
+    }
+    if n == 0 {
+        0.0
+    } else {
+        sliding as Real / n as Real
+    }
 }
 
 /// A shearing test in progress; plain data (`Copy`), so a checkpoint
@@ -599,6 +646,7 @@ impl ShearRun {
         let m = StressMeasures::of(&ws);
         let st = *scene.last_stats();
         let solid = scene.solid_area();
+        let (contact_anisotropy, force_anisotropy) = anisotropies(scene, area);
         ShearRecord {
             index,
             eps1: 1.0 - f22,
@@ -615,6 +663,9 @@ impl ShearRun {
             kinetic_energy: st.kinetic_translational + st.kinetic_rotational,
             pressure_error: (m.p - self.p_target).abs() / self.p_target,
             converged,
+            contact_anisotropy,
+            force_anisotropy,
+            sliding_fraction: sliding_fraction(scene),
         }
     }
 

@@ -730,7 +730,8 @@ fn write_walled(wf: &WalledFile, o: &walled::WalledOutcome) -> Result<String, St
     let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
     output::write(&dir, "series.csv", &walled::series_csv(o)).map_err(io)?;
     let label = format!("mu = {}", wf.contact.mu);
-    walled_charts::response(&[(label, o)], &dir.join("response.svg"))?;
+    walled_charts::response(&[(label.clone(), o)], &dir.join("response.svg"))?;
+    walled_charts::anisotropy(&[(label, o)], &dir.join("anisotropy.svg"))?;
     walled_charts::force_chains(
         &o.networks[0],
         &format!("Contact forces before shearing, mu = {}", wf.contact.mu),

@@ -165,6 +165,7 @@ pub fn run(
         .collect();
     if !runs.is_empty() {
         crate::walled_charts::response(&runs, &dir.join("response.svg"))?;
+        crate::walled_charts::anisotropy(&runs, &dir.join("anisotropy.svg"))?;
         crate::walled_charts::void_ratio_against_friction(
             &done
                 .iter()

@@ -584,13 +584,14 @@ pub fn series_csv(o: &WalledOutcome) -> String {
     let mut s = String::from(
         "increment,eps1,eps2,eps_v,eps_q,sigma1,sigma2,p,q,eta,friction_angle_deg,\
 wall_s11,wall_s12,wall_s21,wall_s22,contact_s11,contact_s12,contact_s21,contact_s22,\
-void_ratio,coordination,steps,unbalanced_ratio,kinetic_energy,pressure_error,converged\n",
+void_ratio,coordination,steps,unbalanced_ratio,kinetic_energy,pressure_error,converged,\
+contact_anisotropy_dc,contact_direction_deg,force_anisotropy_Bf,force_direction_deg,sliding_fraction\n",
     );
     for r in &o.series {
         let m = &r.measures;
         let (w, c) = (r.wall_stress, r.contact_stress);
         s += &format!(
-            "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6},{},{:.4e},{:.4e},{:.4e},{}\n",
+            "{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.6},{},{:.4e},{:.4e},{:.4e},{},{:.6},{:.3},{:.6},{:.3},{:.6}\n",
             r.index,
             r.eps1,
             r.eps2,
@@ -616,7 +617,12 @@ void_ratio,coordination,steps,unbalanced_ratio,kinetic_energy,pressure_error,con
             r.unbalanced_ratio,
             r.kinetic_energy,
             r.pressure_error,
-            r.converged as u8
+            r.converged as u8,
+            r.contact_anisotropy.0,
+            r.contact_anisotropy.1.to_degrees(),
+            r.force_anisotropy.0,
+            r.force_anisotropy.1.to_degrees(),
+            r.sliding_fraction
         );
     }
     s

@@ -18,6 +18,23 @@ fn curves(
     y_desc: &str,
     series: &[(String, Vec<(f64, f64)>)],
 ) -> Result<(), String> {
+    curves_against(
+        area,
+        title,
+        "deviatoric strain eps_q = eps1 - eps2 (%)",
+        y_desc,
+        series,
+    )
+}
+
+/// Curves `(label, points)` against `x_desc` on one chart.
+fn curves_against(
+    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), String> {
     let all = series.iter().flat_map(|(_, p)| p.iter());
     let xmax = all.clone().map(|p| p.0).fold(1e-6, f64::max);
     let ymin = all.clone().map(|p| p.1).fold(0.0, f64::min);
@@ -31,7 +48,7 @@ fn curves(
         .build_cartesian_2d(0.0..xmax, (ymin - pad)..(ymax + pad))
         .map_err(e)?;
     c.configure_mesh()
-        .x_desc("deviatoric strain eps_q = eps1 - eps2 (%)")
+        .x_desc(x_desc)
         .y_desc(y_desc)
         .draw()
         .map_err(e)?;
@@ -210,5 +227,53 @@ pub fn void_ratio_against_friction(points: &[(f64, f64)], path: &Path) -> Result
             + Text::new(format!("mu = {m}"), (8, -14), ("sans-serif", 14))
     }))
     .map_err(e)?;
+    root.present().map_err(e)
+}
+
+/// Li et al. Figs. 4 and 5: the contact-normal anisotropy `d^c` and the
+/// force anisotropy `B^f` against `eps_q`, and `B^f` against `d^c` with the
+/// line of equality.
+pub fn anisotropy(runs: &[(String, &WalledOutcome)], path: &Path) -> Result<(), String> {
+    let root = SVGBackend::new(path, (900, 1400)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let parts = root.split_evenly((3, 1));
+    let pick = |f: &dyn Fn(&dem2d::protocol::walled::ShearRecord) -> (f64, f64)| {
+        runs.iter()
+            .map(|(l, o)| {
+                let p: Vec<(f64, f64)> = o
+                    .series
+                    .iter()
+                    .map(f)
+                    .filter(|p| p.0.is_finite() && p.1.is_finite())
+                    .collect();
+                (l.clone(), p)
+            })
+            .collect::<Vec<_>>()
+    };
+    curves(
+        &parts[0],
+        "Contact-normal anisotropy",
+        "d^c",
+        &pick(&|r| (100.0 * r.eps_q, r.contact_anisotropy.0)),
+    )?;
+    curves(
+        &parts[1],
+        "Contact-force anisotropy",
+        "B^f",
+        &pick(&|r| (100.0 * r.eps_q, r.force_anisotropy.0)),
+    )?;
+    let mut both = pick(&|r| (r.contact_anisotropy.0, r.force_anisotropy.0));
+    let top = both
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|q| q.0.max(q.1)))
+        .fold(1e-3, f64::max);
+    both.push(("B^f = d^c".into(), vec![(0.0, 0.0), (top, top)]));
+    curves_against(
+        &parts[2],
+        "Force against fabric anisotropy",
+        "d^c",
+        "B^f",
+        &both,
+    )?;
     root.present().map_err(e)
 }

@@ -97,6 +97,15 @@ fn record(w: &mut W, r: &ShearRecord) {
         w.f(v);
     }
     w.u64(r.converged as u64);
+    for v in [
+        r.contact_anisotropy.0,
+        r.contact_anisotropy.1,
+        r.force_anisotropy.0,
+        r.force_anisotropy.1,
+        r.sliding_fraction,
+    ] {
+        w.f(v);
+    }
 }
 
 fn read_record(r: &mut R) -> Result<ShearRecord, String> {
@@ -127,6 +136,9 @@ fn read_record(r: &mut R) -> Result<ShearRecord, String> {
         kinetic_energy: r.f()?,
         pressure_error: r.f()?,
         converged: r.u64()? != 0,
+        contact_anisotropy: (r.f()?, r.f()?),
+        force_anisotropy: (r.f()?, r.f()?),
+        sliding_fraction: r.f()?,
     })
 }
 
