@@ -277,31 +277,54 @@ impl Specimen {
         Ok(())
     }
 
-    /// The moduli `(C11, C22)` a wall servo divides its stress error by:
-    /// the affine modulus of the disk-disk contacts
-    /// ([`Scene::affine_moduli_in_area`]) plus the walls' own,
-    /// `(1 / V) sum kn ((x_c - c)_i n_i)^2` over the wall contacts. The wall
-    /// stress answers a move of the walls at once through the wall
-    /// contacts alone, about `R / d` times stiffer than the packing (30
-    /// times for the paper's specimen), before the disks follow; a servo
-    /// against the packing's modulus alone overshoots every step and
-    /// oscillates (PFC's wall servo divides by the wall contacts' stiffness
-    /// for the same reason). With both, a gain below 1 overshoots neither
-    /// the instant response nor the quasi-static one. The modulus is
-    /// re-read per increment of shearing, so the factor of two it costs
-    /// in the quasi-static limit is a factor in the servo's settling,
-    /// not in its stability.
-    pub fn servo_moduli(&self, scene: &Scene, area: Real) -> (Real, Real) {
+    /// What the walls' servos read: the average stress from every contact
+    /// over the polygon ([`Scene::stress_in_area`], tension positive) and
+    /// the moduli `(C11, C22)` its error is divided by: the affine modulus
+    /// of the disk-disk contacts plus the instant response of the wall
+    /// contacts' own terms, `(1 / V) sum kn rho |(x_c - c)_i n_i| n_i^2`
+    /// (`rho` the lever from the contact point to the disk's centre).
+    ///
+    /// The servos read the contact stress, not the stress the walls carry
+    /// ([`Specimen::wall_stress`]; the two agree in equilibrium). The wall
+    /// stress answers a move of the walls at once, through the wall
+    /// contacts alone, `R / d` times more stiffly than the packing (30 to
+    /// 70 times for these specimens), and only later, when the disks have
+    /// followed (a wave's crossing, hundreds of steps), with the packing's
+    /// stiffness. Against the packing's modulus the servo overshot every
+    /// step; against the walls' own it was stable step by step but, summed
+    /// over that delay, overshot again in the paper's specimen and never
+    /// settled (2 10^6 steps of consolidation at 5 % off the target). The
+    /// contact stress weighs each wall contact by its lever `rho`, so its
+    /// instant response is of the packing's order, and the affine modulus
+    /// bounds the rest, as for the periodic cell's servo.
+    pub fn servo_state(&self, scene: &Scene) -> (Mat2, (Real, Real)) {
+        let area = self.area(scene);
+        let (s, (c1, c2)) = scene.stress_and_moduli_in_area(area);
+        let (w1, w2) = self.wall_moduli(scene, area);
+        (s, (c1 + w1, c2 + w2))
+    }
+
+    /// The moduli of [`Specimen::servo_state`] alone.
+    pub fn servo_moduli(&self, scene: &Scene) -> (Real, Real) {
+        let area = self.area(scene);
         let (c1, c2) = scene.affine_moduli_in_area(area);
+        let (w1, w2) = self.wall_moduli(scene, area);
+        (c1 + w1, c2 + w2)
+    }
+
+    fn wall_moduli(&self, scene: &Scene, area: Real) -> (Real, Real) {
         let (kn, _) = scene.params().model.stiffness();
         let vol = area * scene.params().thickness;
+        let x = scene.positions();
         let (mut w1, mut w2) = (0.0, 0.0);
         for t in scene.wall_touches() {
             let r = t.point - self.centre;
-            w1 += kn * (r.x * t.normal.x) * (r.x * t.normal.x);
-            w2 += kn * (r.y * t.normal.y) * (r.y * t.normal.y);
+            let rho = (x[t.disk] - t.point).dot(&t.normal);
+            let n = t.normal;
+            w1 += kn * rho * (r.x * n.x).abs() * n.x * n.x;
+            w2 += kn * rho * (r.y * n.y).abs() * n.y * n.y;
         }
-        (c1 + w1 / vol, c2 + w2 / vol)
+        (w1 / vol, w2 / vol)
     }
 
     /// Average stress from the walls' contacts over the polygon
@@ -374,7 +397,7 @@ impl StressMeasures {
 pub struct WallProgress {
     /// Steps so far.
     pub steps: u64,
-    /// Mean stress from the walls (compression positive).
+    /// Mean stress from the contacts (compression positive).
     pub pressure: Real,
     /// Unbalanced-force ratio of the last step.
     pub unbalanced_ratio: Real,
@@ -385,7 +408,7 @@ pub struct WallProgress {
 pub struct WallReport {
     /// Steps taken.
     pub steps: u64,
-    /// Mean stress from the walls at the end (compression positive).
+    /// Mean stress from the contacts at the end (compression positive).
     pub pressure: Real,
     /// Unbalanced-force ratio at the end.
     pub unbalanced_ratio: Real,
@@ -398,8 +421,8 @@ pub struct WallReport {
 pub struct Consolidation {
     /// Target stress, the same in both directions (compression positive).
     pub pressure: Real,
-    /// The servo on each direction's rate, against
-    /// [`Specimen::servo_moduli`] (see [`Servo`]).
+    /// The servo on each direction's rate, against the moduli of
+    /// [`Specimen::servo_state`] (see [`Servo`]).
     pub servo: Servo,
     /// The equilibrium to reach: met in two successive steps after
     /// `min_steps`, both normal stresses within `stress_tolerance` of the
@@ -412,8 +435,8 @@ pub struct Consolidation {
 
 /// Brings the specimen to an isotropic stress `c.pressure` and on to
 /// equilibrium: two servos, one per direction, steer the walls' rates
-/// `L11` and `L22` from the wall stress's `sigma11` and `sigma22` every
-/// step (a deposit is anisotropic, and an isotropic strain would keep its
+/// `L11` and `L22` from the contact stress's `sigma11` and `sigma22`
+/// ([`Specimen::servo_state`]) every step (a deposit is anisotropic, and an isotropic strain would keep its
 /// anisotropy); equilibrium holds both within `stress_tolerance` of the
 /// target. `progress` is
 /// called every 100 steps. The walls are at rest when it returns.
@@ -437,10 +460,8 @@ pub fn consolidate<F: FnMut(&WallProgress)>(
         let mut steps = 0u64;
         let mut settled = 0u32;
         loop {
-            let area = spec.area(scene);
-            let ws = spec.wall_stress(scene);
+            let (ws, (c1, c2)) = spec.servo_state(scene);
             let p = StressMeasures::of(&ws).p;
-            let (c1, c2) = spec.servo_moduli(scene, area);
             let st = *scene.last_stats();
             // Both normal stresses on the target: an isotropic state.
             let err = (-ws[(0, 0)] - p_target)
@@ -531,7 +552,7 @@ pub struct ShearRecord {
     pub wall_stress: Mat2,
     /// Average stress from the contacts over the polygon (tension positive).
     pub contact_stress: Mat2,
-    /// Li's measures of the wall stress.
+    /// Li's measures of the contact stress (the stress the servos hold).
     pub measures: StressMeasures,
     /// Void ratio `A / A_solid - 1`.
     pub void_ratio: Real,
@@ -643,7 +664,8 @@ impl ShearRun {
         let (f11, f22) = sp.stretch(scene);
         let area = sp.area(scene);
         let ws = sp.wall_stress(scene);
-        let m = StressMeasures::of(&ws);
+        let cs = sp.contact_stress(scene);
+        let m = StressMeasures::of(&cs);
         let st = *scene.last_stats();
         let solid = scene.solid_area();
         let (contact_anisotropy, force_anisotropy) = anisotropies(scene, area);
@@ -654,7 +676,7 @@ impl ShearRun {
             eps_v: 1.0 - area / sp.reference_area(),
             eps_q: f11 - f22,
             wall_stress: ws,
-            contact_stress: sp.contact_stress(scene),
+            contact_stress: cs,
             measures: m,
             void_ratio: area / solid - 1.0,
             steps,
@@ -683,7 +705,7 @@ impl ShearRun {
     }
 
     fn lateral_rate(&self, scene: &Scene, c11: Real, dt: Real) -> (Real, Real) {
-        let p = StressMeasures::of(&self.specimen.wall_stress(scene)).p;
+        let p = StressMeasures::of(&self.specimen.contact_stress(scene)).p;
         let rate = self.program.servo.rate(-p, -self.p_target, 0.5 * c11, dt);
         (rate, (p - self.p_target).abs() / self.p_target)
     }
@@ -696,7 +718,7 @@ impl ShearRun {
         if f22_target <= 0.0 {
             return Err(Status::InvalidArgument);
         }
-        let (c11, _) = sp.servo_moduli(scene, sp.area(scene));
+        let (c11, _) = sp.servo_moduli(scene);
         let n = pr.apply_steps;
         let mut steps = 0u64;
         for i in 0..n {

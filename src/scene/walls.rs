@@ -133,6 +133,18 @@ impl<'a> Scene<'a> {
         s / (area * self.params.thickness)
     }
 
+    /// [`Scene::stress_in_area`] and [`Scene::affine_moduli_in_area`] from
+    /// one pass over the contacts, for servos that need both every step;
+    /// the same numbers, bit for bit.
+    pub fn stress_and_moduli_in_area(&self, area: Real) -> (Mat2, (Real, Real)) {
+        let (mut s, c1, c2) = self.contact_pass(true, true);
+        for t in self.wall_touches() {
+            s -= outer(self.s.cur.x[t.disk] - t.point, t.force);
+        }
+        let vol = area * self.params.thickness;
+        (s / vol, (c1 / vol, c2 / vol))
+    }
+
     /// The affine (Voigt) moduli of [`Scene::affine_moduli`] over a domain
     /// of `area` rather than the cell's (stress).
     pub fn affine_moduli_in_area(&self, area: Real) -> (Real, Real) {

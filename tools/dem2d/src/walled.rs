@@ -635,7 +635,7 @@ pub fn stress_agreement(o: &WalledOutcome) -> (Real, Real) {
     let mut dq: Real = 0.0;
     for r in &o.series {
         let a = r.measures;
-        let b = dem2d::protocol::walled::StressMeasures::of(&r.contact_stress);
+        let b = dem2d::protocol::walled::StressMeasures::of(&r.wall_stress);
         dp = dp.max((a.p - b.p).abs() / a.p);
         dq = dq.max((a.q - b.q).abs() / a.p);
     }
