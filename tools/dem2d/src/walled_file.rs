@@ -143,7 +143,11 @@ pub struct Shearing {
     pub servo_gain: f64,
 }
 
-/// The equilibrium criterion after each increment.
+/// The equilibrium criterion after each increment (the paper's criteria
+/// are not stated: 1e-3, as the Kuhn scene's; at 1e-2 the wall stress and
+/// the contact stress of the paper's specimen differed by 5 % in p and
+/// 20 % in q at increment ends, and eta at 2 % came out 10 % higher on a
+/// 1 418-disk specimen).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Equilibrium {
@@ -215,7 +219,7 @@ impl Default for WalledFile {
                 servo_gain: 0.3,
             },
             equilibrium: Equilibrium {
-                unbalanced_ratio: 1e-2,
+                unbalanced_ratio: 1e-3,
                 stress_tolerance: 1e-2,
                 min_steps: 20,
                 max_steps: 20_000,
