@@ -37,6 +37,46 @@ impl W {
 
 pub(crate) struct R<'b>(pub(crate) &'b [u8], pub(crate) usize);
 
+/// A new checkpoint: `magic` and the format `version`, then the caller's
+/// fields, then [`seal`].
+pub(crate) fn begin(magic: &[u8; 8], version: u32) -> W {
+    let mut w = W(magic.to_vec());
+    w.0.extend_from_slice(&version.to_le_bytes());
+    w
+}
+
+/// Ends a checkpoint with the FNV-1a checksum of everything before it.
+pub(crate) fn seal(mut w: W) -> Vec<u8> {
+    let sum = fnv1a(&w.0);
+    w.u64(sum);
+    w.0
+}
+
+/// Checks a checkpoint's magic (`what` names its kind in the error), its
+/// checksum and its format version; returns a reader at its first field.
+pub(crate) fn open<'b>(
+    bytes: &'b [u8],
+    magic: &[u8; 8],
+    version: u32,
+    what: &str,
+) -> Result<R<'b>, String> {
+    if bytes.len() < 20 || &bytes[..8] != magic {
+        return Err(format!("checkpoint: not a {what} checkpoint"));
+    }
+    let (body, tail) = bytes.split_at(bytes.len() - 8);
+    if fnv1a(body) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
+        return Err("checkpoint: checksum mismatch (damaged file)".into());
+    }
+    let mut r = R(body, 8);
+    let v = u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes"));
+    if v != version {
+        return Err(format!(
+            "checkpoint: format version {v}, this build reads {version}"
+        ));
+    }
+    Ok(r)
+}
+
 impl R<'_> {
     pub(crate) fn take(&mut self, n: usize) -> Result<&[u8], String> {
         let b = self
@@ -85,8 +125,7 @@ pub fn encode(l: &Loading) -> Result<Vec<u8>, String> {
     l.scene
         .write_checkpoint(&mut scene)
         .map_err(|e| format!("checkpoint: {}", e.as_str()))?;
-    let mut w = W(MAGIC.to_vec());
-    w.0.extend_from_slice(&VERSION.to_le_bytes());
+    let mut w = begin(MAGIC, VERSION);
     w.bytes(&scene);
     w.m(&l.run.h0);
     w.f(l.run.sigma11);
@@ -120,9 +159,7 @@ pub fn encode(l: &Loading) -> Result<Vec<u8>, String> {
     for s in &l.snapshot_lines {
         w.bytes(s.as_bytes());
     }
-    let sum = fnv1a(&w.0);
-    w.u64(sum);
-    Ok(w.0)
+    Ok(seal(w))
 }
 
 /// Reads a checkpoint into `scene` (a fresh scene of the same scene file)
@@ -132,20 +169,7 @@ pub fn decode(
     mut scene: Scene<'static>,
     program: Biaxial,
 ) -> Result<Loading, String> {
-    if bytes.len() < 20 || &bytes[..8] != MAGIC {
-        return Err("checkpoint: not a dem2d run checkpoint".into());
-    }
-    let (body, tail) = bytes.split_at(bytes.len() - 8);
-    if fnv1a(body) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
-        return Err("checkpoint: checksum mismatch (damaged file)".into());
-    }
-    let mut r = R(body, 8);
-    let v = u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes"));
-    if v != VERSION {
-        return Err(format!(
-            "checkpoint: format version {v}, this build reads {VERSION}"
-        ));
-    }
+    let mut r = open(bytes, MAGIC, VERSION, "dem2d run")?;
     scene.restore_checkpoint(r.bytes()?).map_err(|e| {
         format!(
             "checkpoint: the scene does not match the scene file ({})",

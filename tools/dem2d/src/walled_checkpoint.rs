@@ -12,7 +12,7 @@ use dem2d::geom::{Mat2, Vec2};
 use dem2d::protocol::walled::{
     SettleReport, ShearRecord, ShearRun, Specimen, StressMeasures, WallReport, MAX_SIDES,
 };
-use dem2d::scene::{checkpoint_checksum as fnv1a, Capacities};
+use dem2d::scene::Capacities;
 
 const MAGIC: &[u8; 8] = b"DEM2DWLD";
 const VERSION: u32 = 1;
@@ -148,8 +148,7 @@ pub fn encode(l: &WalledLoading) -> Result<Vec<u8>, String> {
     l.scene
         .write_checkpoint(&mut scene)
         .map_err(|e| format!("checkpoint: {}", e.as_str()))?;
-    let mut w = W(MAGIC.to_vec());
-    w.0.extend_from_slice(&VERSION.to_le_bytes());
+    let mut w = crate::checkpoint::begin(MAGIC, VERSION);
     let c = &l.caps;
     for v in [c.particles, c.pairs, c.walls, c.wall_pairs, c.bins] {
         w.u64(v as u64);
@@ -212,9 +211,7 @@ pub fn encode(l: &WalledLoading) -> Result<Vec<u8>, String> {
     for r in &l.series {
         record(&mut w, r);
     }
-    let sum = fnv1a(&w.0);
-    w.u64(sum);
-    Ok(w.0)
+    Ok(crate::checkpoint::seal(w))
 }
 
 /// A count read from a checkpoint, refused beyond what the rest of the
@@ -229,20 +226,7 @@ fn count(r: &mut R, bytes_each: usize) -> Result<usize, String> {
 
 /// Reads a walled checkpoint of the run of `wf`.
 pub fn decode(wf: &WalledFile, bytes: &[u8]) -> Result<WalledLoading, String> {
-    if bytes.len() < 20 || &bytes[..8] != MAGIC {
-        return Err("checkpoint: not a dem2d walled-run checkpoint".into());
-    }
-    let (body, tail) = bytes.split_at(bytes.len() - 8);
-    if fnv1a(body) != u64::from_le_bytes(tail.try_into().expect("8 bytes")) {
-        return Err("checkpoint: checksum mismatch (damaged file)".into());
-    }
-    let mut r = R(body, 8);
-    let v = u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes"));
-    if v != VERSION {
-        return Err(format!(
-            "checkpoint: format version {v}, this build reads {VERSION}"
-        ));
-    }
+    let mut r = crate::checkpoint::open(bytes, MAGIC, VERSION, "dem2d walled-run")?;
     let mut c = [0usize; 5];
     for v in &mut c {
         *v = r.u64()? as usize;
