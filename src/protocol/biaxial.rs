@@ -42,14 +42,12 @@ impl Default for Biaxial {
 impl Biaxial {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
-        if !self.increment.is_finite() {
-            return Err(Status::NonFiniteInput);
-        }
-        if self.increment <= 0.0 || self.increment >= 1.0 || self.apply_steps == 0 {
-            return Err(Status::InvalidArgument);
-        }
-        self.servo.validate()?;
-        self.equilibrium.validate()
+        super::servo::validate_increments(
+            self.increment,
+            self.apply_steps,
+            &self.servo,
+            &self.equilibrium,
+        )
     }
 }
 

@@ -124,6 +124,25 @@ impl Equilibrium {
     }
 }
 
+/// Checks a quasi-static program of increments: a finite strain
+/// `increment` in (0, 1), at least one step to apply it, and its servo and
+/// equilibrium criterion (the biaxial and the walled programs).
+pub(crate) fn validate_increments(
+    increment: Real,
+    apply_steps: u32,
+    servo: &Servo,
+    equilibrium: &Equilibrium,
+) -> Result<()> {
+    if !increment.is_finite() {
+        return Err(Status::NonFiniteInput);
+    }
+    if increment <= 0.0 || increment >= 1.0 || apply_steps == 0 {
+        return Err(Status::InvalidArgument);
+    }
+    servo.validate()?;
+    equilibrium.validate()
+}
+
 /// Mean stress `p = -(sigma_11 + sigma_22) / 2` (compression positive) of a
 /// scene's contacts.
 pub fn pressure(scene: &Scene) -> Real {
