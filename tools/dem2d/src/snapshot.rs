@@ -198,12 +198,8 @@ pub fn analyse_motion(
         },
         ..Options::default()
     };
-    let words = voidcell::workspace_size(n, pairs.len()).div_ceil(8);
-    let mut ws = vec![0u64; words];
-    // SAFETY: a u64 buffer viewed as bytes; alignment 8 >= what the
-    // workspace needs, length exactly `8 * words`.
-    let bytes = unsafe { std::slice::from_raw_parts_mut(ws.as_mut_ptr() as *mut u8, words * 8) };
-    let vc = voidcell::analyse(&asm, &motion, &opts, bytes)
+    let mut ws = Workspace::new(voidcell::workspace_size(n, pairs.len()));
+    let vc = voidcell::analyse(&asm, &motion, &opts, ws.bytes())
         .map_err(|e| format!("void-cell analysis: {e:?}"))?;
     let nc = vc.graph.cells();
     let beta = beta_deg.to_radians();
@@ -300,4 +296,20 @@ pub fn analyse_motion(
 fn hinv_wrap(h: &Mat2, x: Vec2) -> Vec2 {
     let s = h.try_inverse().map(|hi| hi * x).unwrap_or(x);
     h * Vec2::new(s.x - s.x.floor(), s.y - s.y.floor())
+}
+
+/// An aligned byte buffer for the kernel's workspaces (8-byte aligned,
+/// zeroed).
+pub(crate) struct Workspace(Vec<u64>);
+
+impl Workspace {
+    pub(crate) fn new(bytes: usize) -> Workspace {
+        Workspace(vec![0u64; bytes.div_ceil(8)])
+    }
+    pub(crate) fn bytes(&mut self) -> &mut [u8] {
+        let n = self.0.len() * 8;
+        // SAFETY: a u64 buffer viewed as bytes: the same memory, and u8 has
+        // no alignment or validity requirement.
+        unsafe { std::slice::from_raw_parts_mut(self.0.as_mut_ptr() as *mut u8, n) }
+    }
 }

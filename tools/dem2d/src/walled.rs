@@ -3,6 +3,7 @@
 //! constant mean pressure, through the kernel's `protocol::walled`.
 
 use crate::experiment::Observer;
+use crate::snapshot::Workspace;
 use crate::walled_file::WalledFile;
 use dem2d::cell::Cell;
 use dem2d::contact::LinearCoulomb;
@@ -60,21 +61,6 @@ impl Network {
             wall_contacts,
             polygon: v[..spec.sides].to_vec(),
         }
-    }
-}
-
-/// An aligned byte buffer for the kernel's workspaces.
-struct Workspace(Vec<u64>);
-
-impl Workspace {
-    fn new(bytes: usize) -> Workspace {
-        Workspace(vec![0u64; bytes.div_ceil(8)])
-    }
-    fn bytes(&mut self) -> &mut [u8] {
-        let n = self.0.len() * 8;
-        // SAFETY: a u64 buffer viewed as bytes: the same memory, and u8 has
-        // no alignment or validity requirement.
-        unsafe { std::slice::from_raw_parts_mut(self.0.as_mut_ptr() as *mut u8, n) }
     }
 }
 
