@@ -18,6 +18,8 @@ mod snapshot;
 mod study;
 mod sweep;
 mod walled;
+mod walled_cell_figures;
+mod walled_cells;
 mod walled_charts;
 mod walled_checkpoint;
 mod walled_file;
@@ -731,7 +733,8 @@ fn write_walled(wf: &WalledFile, o: &walled::WalledOutcome) -> Result<String, St
     output::write(&dir, "series.csv", &walled::series_csv(o)).map_err(io)?;
     let label = format!("mu = {}", wf.contact.mu);
     walled_charts::response(&[(label.clone(), o)], &dir.join("response.svg"))?;
-    walled_charts::anisotropy(&[(label, o)], &dir.join("anisotropy.svg"))?;
+    walled_charts::anisotropy(&[(label.clone(), o)], &dir.join("anisotropy.svg"))?;
+    walled_cell_figures::write(&dir, &[(label, o)])?;
     walled_charts::force_chains(
         &o.networks[0],
         &format!("Contact forces before shearing, mu = {}", wf.contact.mu),

@@ -173,6 +173,11 @@ pub fn run(
                 .collect::<Vec<_>>(),
             &dir.join("void_ratio.svg"),
         )?;
+        crate::walled_cell_figures::write(dir, &runs)?;
+        crate::walled_cell_figures::against_friction(
+            &done.iter().map(|(mu, o, _)| (*mu, o)).collect::<Vec<_>>(),
+            &dir.join("structure_against_friction.svg"),
+        )?;
     }
     let summary = summary(base, &done, &failed, jobs, wall);
     crate::output::write(dir, "summary.txt", &summary).map_err(io)?;

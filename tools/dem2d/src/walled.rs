@@ -3,7 +3,7 @@
 //! constant mean pressure, through the kernel's `protocol::walled`.
 
 use crate::experiment::Observer;
-use crate::snapshot::Workspace;
+use crate::walled_cells::{CellDetail, CellSample, Frame};
 use crate::walled_file::WalledFile;
 use dem2d::cell::Cell;
 use dem2d::contact::LinearCoulomb;
@@ -66,32 +66,9 @@ impl Network {
 
 /// The void cells of the specimen, closed by its walls (Li et al.,
 /// "Void cell statistics"), and their statistics.
-pub fn cell_statistics(scene: &Scene) -> Result<dem2d::fabric::WalledStatistics, String> {
-    use dem2d::graph::walled;
-    let data = walled::SpecimenData::from_scene(scene).map_err(err("void cells"))?;
-    let spec = data.specimen();
-    let mut ws = Workspace::new(walled::workspace_size(
-        spec.positions.len(),
-        spec.pairs.len(),
-        spec.wall_pairs.len(),
-        spec.vertices.len(),
-    ));
-    let c = walled::close(&spec, 0.0, ws.bytes()).map_err(err("void cells"))?;
-    let zeros = vec![Vec2::zeros(); c.nodes()];
-    let spins = vec![0.0; c.nodes()];
-    let mut wa = Workspace::new(dem2d::voidcell::workspace_size(c.nodes(), c.pairs.len()));
-    let opts = dem2d::voidcell::Options {
-        force_threshold: c.force_threshold,
-        ..dem2d::voidcell::Options::default()
-    };
-    let m = dem2d::voidcell::Motion {
-        motion: &zeros,
-        spins: &spins,
-        cell_gradient: dem2d::geom::Mat2::zeros(),
-    };
-    let cells = dem2d::voidcell::analyse(&c.assembly(), &m, &opts, wa.bytes())
-        .map_err(err("void cells"))?;
-    dem2d::fabric::walled_statistics(&cells, &c).map_err(err("void cell statistics"))
+pub fn cell_statistics(scene: &Scene, spec: &Specimen) -> Result<WalledStatistics, String> {
+    let f = Frame::capture(scene, 0.0, spec.area(scene))?;
+    Ok(crate::walled_cells::analyse(&f, None, false)?.0.stats)
 }
 
 /// What a walled run produced.
@@ -122,6 +99,26 @@ pub struct WalledOutcome {
     pub networks: [Network; 2],
     /// The void cells' statistics before and after shearing.
     pub cells: [WalledStatistics; 2],
+    /// The void cells along the shearing, window by window.
+    pub track: CellTrack,
+}
+
+/// The void cells along the shearing ([`crate::walled_cells`]): one sample
+/// per strain window, and every cell at three states.
+#[derive(Default)]
+pub struct CellTrack {
+    /// The strain window (0: no windows).
+    pub window: Real,
+    /// One sample per window, in order, then the final state (no window).
+    pub samples: Vec<CellSample>,
+    /// Every cell before shearing, with the first window's strain (None
+    /// for a resumed run, whose first window is lost).
+    pub initial: Option<CellDetail>,
+    /// Every cell of the map window (the first to start at or after
+    /// `cells.map_strain`), with its strain.
+    pub map: Option<CellDetail>,
+    /// Every cell at the end of the shearing (no strain).
+    pub last: Option<CellDetail>,
 }
 
 fn law(wf: &WalledFile) -> ContactModel {
@@ -358,7 +355,7 @@ pub fn prepare(wf: &WalledFile, obs: &mut dyn Observer) -> Result<WalledLoading,
         if consolidated.converged { "" } else { " (NOT converged)" }
     ));
     let before = Network::capture(&sc, &spec);
-    let cells_before = cell_statistics(&sc)?;
+    let cells_before = cell_statistics(&sc, &spec)?;
 
     // 4. Shearing at constant p: its program and reference state.
     let run = ShearRun::start(&sc, spec, program(wf), k.pressure).map_err(err("shearing start"))?;
@@ -486,6 +483,24 @@ pub fn shear(
     // little; the cap stops a specimen that would never get there.
     let cap = (4.0 * h.final_strain / h.increment).ceil() as u64;
     let mut since = 0u64;
+    // Cell windows on a grid of eps_q: a window runs from the first
+    // record at or past k w to the first at or past (k + 1) w, so a resumed
+    // run loses only the window it was stopped in.
+    let w = wf.cells.window;
+    let map_at = wf.cells.map_strain.min(h.final_strain - 2.0 * w).max(0.0);
+    let mut track = CellTrack {
+        window: w,
+        ..CellTrack::default()
+    };
+    let grid = |eps: Real| (eps / w).floor();
+    let fresh = l.series.len() == 1;
+    let area = |l: &WalledLoading| l.run.specimen.area(&l.scene);
+    let mut frame = if w > 0.0 && fresh {
+        Some(Frame::capture(&l.scene, 0.0, area(&l))?)
+    } else {
+        None
+    };
+    let mut last_cell = l.series.last().map(|r| grid(r.eps_q)).unwrap_or(0.0);
     while l.series.last().map(|r| r.eps_q).unwrap_or(0.0) < h.final_strain {
         if l.run.done >= cap {
             return Err(format!(
@@ -509,6 +524,22 @@ pub fn shear(
             ),
         );
         l.series.push(rec);
+        if w > 0.0 && grid(rec.eps_q) > last_cell {
+            last_cell = grid(rec.eps_q);
+            let next = Frame::capture(&l.scene, rec.eps_q, area(&l))?;
+            if let Some(start) = frame.take() {
+                let initial = track.samples.is_empty() && start.eps_q == 0.0;
+                let map = track.map.is_none() && start.eps_q >= map_at;
+                let (s, d) = crate::walled_cells::analyse(&start, Some(&next), initial || map)?;
+                track.samples.push(s);
+                if initial {
+                    track.initial = d;
+                } else if map {
+                    track.map = d;
+                }
+            }
+            frame = Some(next);
+        }
         since += 1;
         let stop = ctl.stop_after == Some(rec.index);
         if (ctl.checkpoint_every > 0 && since >= ctl.checkpoint_every) || stop {
@@ -536,7 +567,13 @@ pub fn shear(
         l.series[1..].iter().filter(|r| !r.converged).count()
     ));
     let after = Network::capture(&l.scene, &l.run.specimen);
-    let cells_after = cell_statistics(&l.scene)?;
+    let cells_after = cell_statistics(&l.scene, &l.run.specimen)?;
+    if w > 0.0 {
+        let end = Frame::capture(&l.scene, last.eps_q, area(&l))?;
+        let (s, d) = crate::walled_cells::analyse(&end, None, true)?;
+        track.samples.push(s);
+        track.last = d;
+    }
     let m = l.meta;
     Ok(Some(WalledOutcome {
         deposited: m.deposited,
@@ -552,6 +589,7 @@ pub fn shear(
         steps: m.steps,
         networks: [l.before, after],
         cells: [m.cells_before, cells_after],
+        track,
     }))
 }
 

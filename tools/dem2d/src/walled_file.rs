@@ -37,6 +37,8 @@ pub struct WalledFile {
     pub equilibrium: Equilibrium,
     /// Time step, damping and skin.
     pub integration: Integration,
+    /// The void-cell analyses along the shearing.
+    pub cells: Cells,
 }
 
 /// Sizes and material of the disks.
@@ -174,6 +176,29 @@ pub struct Integration {
     pub skin: f64,
 }
 
+/// The void-cell analyses along the shearing (Li et al., "Discussion on
+/// strain heterogeneity": cells built at the start of each window, their
+/// displacement gradients over it).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Cells {
+    /// Deviatoric strain of a window (paper: 0.5 %; 0: no cell analyses).
+    pub window: f64,
+    /// The window whose cells are mapped starts at the first record at or
+    /// past this deviatoric strain (paper: 15 %; at most two windows before
+    /// the final strain).
+    pub map_strain: f64,
+}
+
+impl Default for Cells {
+    fn default() -> Self {
+        Cells {
+            window: 0.005,
+            map_strain: 0.15,
+        }
+    }
+}
+
 impl Default for WalledFile {
     fn default() -> Self {
         WalledFile {
@@ -229,6 +254,7 @@ impl Default for WalledFile {
                 local_damping: 0.7,
                 skin: 0.1,
             },
+            cells: Cells::default(),
         }
     }
 }
@@ -472,6 +498,18 @@ impl WalledFile {
         }
         if !(i.skin > 0.0 && i.skin.is_finite()) {
             bad(&mut e, "integration.skin", i.skin, "positive");
+        }
+        let c = &self.cells;
+        if !(c.window == 0.0 || (c.window >= h.increment && c.window <= h.final_strain)) {
+            bad(
+                &mut e,
+                "cells.window",
+                c.window,
+                "0, or in [shearing.increment, shearing.final_strain]",
+            );
+        }
+        if !(c.map_strain >= 0.0 && c.map_strain.is_finite()) {
+            bad(&mut e, "cells.map_strain", c.map_strain, ">= 0");
         }
         if e.is_empty() {
             Ok(())

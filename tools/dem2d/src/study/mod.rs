@@ -18,7 +18,7 @@
 
 mod collision;
 mod features;
-mod plot;
+pub(crate) mod plot;
 mod quasistatic;
 mod samples;
 mod stability;
