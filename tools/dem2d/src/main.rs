@@ -45,7 +45,9 @@ const USAGE: &str = "usage:
         hexagon (a dodecagon above mu = 1), consolidated to 1000 kPa and
         sheared at constant mean pressure to eps_q = 20 % (--quick: about
         400 disks to 5 %); writes series.csv, response.svg, the force
-        chains before and after, summary.txt.
+        chains before and after, the void cells along the shearing
+        (cell_samples.csv and Figs. 6-19), summary.txt. Its checkpoints
+        start with the prepared specimen (--stop-after 0: stop there).
       An existing output folder is only reused with --force. A checkpoint
       (DIR/checkpoint.bin) is written every N increments (default 100; 0:
       never); --stop-after K stops after increment K with a checkpoint.
@@ -688,6 +690,21 @@ fn run_walled(
         t0,
     };
     let l = walled::prepare(wf, &mut bar)?;
+    // The prepared specimen is checkpointed before its first increment:
+    // deposition and consolidation are a third of a run.
+    if every > 0 || stop_after == Some(0) {
+        checkpoint_writer(&dir)(&walled_checkpoint::encode(&l)?)?;
+        if stop_after == Some(0) {
+            if !quiet {
+                println!(
+                    "prepared specimen checkpointed in {}; continue with: dem2d run --resume {}",
+                    dir.display(),
+                    dir.display()
+                );
+            }
+            return Ok(());
+        }
+    }
     shear_walled(wf, l, &mut bar, every, stop_after, quiet)
 }
 
