@@ -8,11 +8,13 @@
 
 mod charts;
 mod checkpoint;
+mod correlation;
 mod dump;
 mod experiment;
 mod fabric;
 mod host;
 mod output;
+mod reproduce;
 mod scene_file;
 mod snapshot;
 mod study;
@@ -61,6 +63,11 @@ const USAGE: &str = "usage:
       N at a time (default: one per core), each in DIR/mu_<mu>/, then
       sweep.csv, summary.txt, response.svg (Fig. 2) and void_ratio.svg
       (Fig. 1) in DIR (default dem2d-sweep).
+  dem2d reproduce [--quick] [--out DIR] [--jobs N] [--force] [--quiet]
+      Runs the experiments of the three papers (the biaxial scene, then the
+      friction sweep; --quick: the reduced ones) into DIR/kuhn and DIR/li,
+      and writes DIR/REPRODUCTION.md: every stated number and claim of the
+      papers beside dem2d's, with a verdict (default dem2d-reproduce).
   dem2d scene [--kind biaxial|walled] [--quick]
       Prints the default scene file (every field, with its default).
   dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG] [--force]
@@ -142,6 +149,9 @@ fn real_main(args: &[String]) -> Result<(), String> {
     }
     if cmd == "sweep" {
         return sweep_main(&args[1..]);
+    }
+    if cmd == "reproduce" {
+        return reproduce::main(&args[1..]);
     }
     let (mut quick, mut force, mut quiet) = (false, false, false);
     let mut out: Option<PathBuf> = None;
@@ -360,7 +370,34 @@ fn run(
     let mut ckpt = checkpoint_writer(&dir);
     let mut ctl = control(&mut snap, &mut ckpt, every, stop_after);
     let o = experiment::run(sf, &mut bar, &mut ctl)?;
-    finish(sf, &dir, o, t0, quiet)
+    finish(sf, &dir, o.as_ref(), t0, quiet)
+}
+
+/// Runs the biaxial scene `sf` to its end without checkpoints, writing its
+/// outputs as `dem2d run` does; returns the loading and every snapshot's
+/// analysis (for `dem2d reproduce`).
+fn run_keeping(sf: &SceneFile, quiet: bool) -> Result<(Loading, Vec<snapshot::Analysis>), String> {
+    let dir = PathBuf::from(&sf.output);
+    prepare_output(&dir, true)?;
+    output::write(&dir, "scene.toml", &sf.to_toml())
+        .map_err(|e| format!("writing into {}: {e}", dir.display()))?;
+    let t0 = Instant::now();
+    let mut bar = Bar {
+        bar: None,
+        quiet,
+        t0,
+    };
+    let mut kept = Vec::new();
+    let mut write = snapshot_writer(&dir, sf);
+    let mut snap = |a: &snapshot::Analysis| {
+        kept.push(a.clone());
+        write(a)
+    };
+    let mut never = |_: &[u8]| Ok(());
+    let mut ctl = control(&mut snap, &mut never, 0, None);
+    let o = experiment::run(sf, &mut bar, &mut ctl)?.ok_or("the run stopped early")?;
+    finish(sf, &dir, Some(&o), t0, true)?;
+    Ok((o, kept))
 }
 
 fn resume_run(dir: &Path, stop_after: Option<u64>, quiet: bool) -> Result<(), String> {
@@ -403,13 +440,13 @@ fn resume_run(dir: &Path, stop_after: Option<u64>, quiet: bool) -> Result<(), St
     let mut ctl = control(&mut snap, &mut ckpt, 100, stop_after);
     let open = vec![None; sf.snapshots.strains.len()];
     let o = experiment::load(&sf, l, open, &mut bar, &mut ctl)?;
-    finish(&sf, dir, o, t0, quiet)
+    finish(&sf, dir, o.as_ref(), t0, quiet)
 }
 
 fn finish(
     sf: &SceneFile,
     dir: &Path,
-    o: Option<Loading>,
+    o: Option<&Loading>,
     t0: Instant,
     quiet: bool,
 ) -> Result<(), String> {
@@ -425,9 +462,9 @@ fn finish(
     };
     let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
     let wall = t0.elapsed().as_secs_f64();
-    output::write(dir, "series.csv", &output::series_csv(&o)).map_err(io)?;
-    charts::stress_strain(&o, sf, &dir.join("stress_strain.svg"))?;
-    let summary = summary(sf, &o, wall);
+    output::write(dir, "series.csv", &output::series_csv(o)).map_err(io)?;
+    charts::stress_strain(o, sf, &dir.join("stress_strain.svg"))?;
+    let summary = summary(sf, o, wall);
     output::write(dir, "summary.txt", &summary).map_err(io)?;
     if !quiet {
         print!("{summary}");
@@ -608,20 +645,11 @@ fn summary(sf: &SceneFile, o: &Loading, wall: f64) -> String {
         );
         // Tangent stiffness d((s22 - s11)/p0)/d(strain) around the papers'
         // two states, against the initial one: elastic means a ratio near 1.
-        let tangent = |e: f64| -> Option<f64> {
-            let k = o.series.iter().position(|r| r.strain_vertical >= e)?;
-            let (a, b) = (k.saturating_sub(5), (k + 5).min(o.series.len() - 1));
-            let (ra, rb) = (&o.series[a], &o.series[b]);
-            (rb.strain_vertical > ra.strain_vertical)
-                .then(|| (dev(rb) - dev(ra)) / (rb.strain_vertical - ra.strain_vertical))
-        };
-        let n0 = 4.min(o.series.len() - 1);
-        if n0 > 0 {
-            let t0 = (dev(&o.series[n0]) - dev(&o.series[0])) / o.series[n0].strain_vertical;
+        if let Some(t0) = reproduce::initial_tangent(o) {
             let mut line =
                 format!("tangent stiffness (s22 - s11)/p0 per unit strain: initial {t0:.4e}");
             for e in [2e-4, 5e-3] {
-                if let Some(t) = tangent(e) {
+                if let Some(t) = reproduce::tangent(o, e) {
                     line += &format!(
                         ", at {:.2} %: {:.4e} ({:.3} of initial)",
                         100.0 * e,
@@ -847,5 +875,5 @@ fn sweep_main(args: &[String]) -> Result<(), String> {
         }
     });
     let dir = out.unwrap_or_else(|| sweep::default_dir(quick));
-    sweep::run(&base, &mus, jobs, &dir, force, quiet)
+    sweep::run(&base, &mus, jobs, &dir, force, quiet).map(|_| ())
 }

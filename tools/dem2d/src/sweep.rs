@@ -84,7 +84,8 @@ fn scene_for(base: &WalledFile, mu: f64, dir: &Path) -> WalledFile {
     wf
 }
 
-/// Runs the sweep over `mus` with `jobs` specimens at a time into `dir`.
+/// Runs the sweep over `mus` with `jobs` specimens at a time into `dir`;
+/// returns each friction's outcome and seconds.
 pub fn run(
     base: &WalledFile,
     mus: &[f64],
@@ -92,7 +93,7 @@ pub fn run(
     dir: &Path,
     force: bool,
     quiet: bool,
-) -> Result<(), String> {
+) -> Result<Vec<(f64, WalledOutcome, f64)>, String> {
     crate::prepare_output(dir, force)?;
     let scenes: Vec<WalledFile> = mus.iter().map(|&mu| scene_for(base, mu, dir)).collect();
     for wf in &scenes {
@@ -185,7 +186,7 @@ pub fn run(
         print!("{summary}");
     }
     if failed.is_empty() {
-        Ok(())
+        Ok(done)
     } else {
         Err(format!(
             "sweep: {} specimens failed:\n{}",
