@@ -186,7 +186,8 @@ pub struct CellDetail {
     /// Disk centres and radii, for drawing.
     pub disks: Vec<(Vec2, Real)>,
     /// Load-bearing contacts whose disks turned in opposite senses over
-    /// the window (centre pairs), for the roller-bearing map.
+    /// the window, both faster than 80 % of the disks (centre pairs), for
+    /// the roller-bearing map.
     pub counter_rotating: Vec<(Vec2, Vec2)>,
     /// The polygon.
     pub polygon: Vec<Vec2>,
@@ -273,6 +274,15 @@ fn contact_motion(
     let d = &start.data;
     let (mut n, mut slide, mut roll, mut counter) = (0usize, 0.0, 0.0, 0usize);
     let mut pairs = Vec::new();
+    // The map keeps the counter-rotating pairs whose two disks both turn
+    // faster than four in five disks: the roller bearings of the rotation
+    // chains, not every gear-like pair.
+    let mut speed: Vec<Real> = w.iter().map(|x| x.abs()).collect();
+    speed.sort_by(|a, b| a.total_cmp(b));
+    let fast = speed
+        .get((0.8 * speed.len() as Real) as usize)
+        .copied()
+        .unwrap_or(0.0);
     for (p, &f) in d.pairs.iter().zip(&d.forces) {
         if f <= threshold {
             continue;
@@ -291,7 +301,9 @@ fn contact_motion(
         roll += (0.5 * (ri * w[i] - rj * w[j] - (ri - rj) * dbeta)).abs();
         if w[i] * w[j] < 0.0 {
             counter += 1;
-            pairs.push((d.positions[i], d.positions[j]));
+            if w[i].abs().min(w[j].abs()) > fast {
+                pairs.push((d.positions[i], d.positions[j]));
+            }
         }
         n += 1;
     }
