@@ -33,7 +33,7 @@
 #define DEM2D_LAW_LINEAR_COULOMB 1
 
 // Outcome of an operation. `Ok` (0) is success; every other value is an
-// error. The Rust API never returns `Err(Status::Ok)`.
+// error.
 enum dem2d_status
 #ifdef __cplusplus
   : int32_t
@@ -268,7 +268,7 @@ typedef struct dem2d_scene_config {
   double thickness;
 } dem2d_scene_config;
 
-// What one step measured (see the Rust `StepStats`).
+// What one step measured.
 typedef struct dem2d_step_stats {
   // Touching disk-disk contacts.
   size_t contacts;
@@ -458,10 +458,6 @@ typedef struct dem2d_wall {
   double length;
 } dem2d_wall;
 
-// The usual [`Compaction::taper`]: a void-ratio target is approached
-// with a decreasing rate over its last 0.05 of void ratio.
-#define Compaction_TAPER 0.05
-
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -472,7 +468,7 @@ extern "C" {
 // be NULL (`DEM2D_STATUS_NULL_POINTER`; nothing is written then).
 // Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for writes of a `uint32_t` for the
 // duration of the call.
 dem2d_status dem2d_version(uint32_t *major, uint32_t *minor, uint32_t *patch);
@@ -490,7 +486,7 @@ const char *dem2d_status_str(int32_t status);
 // `DEM2D_STATUS_NULL_POINTER`. Invalid parameters give their codes.
 // Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_contact_law_history_len(const struct dem2d_contact_law *law, size_t *len);
@@ -529,7 +525,7 @@ dem2d_status dem2d_contact_law_history_len(const struct dem2d_contact_law *law, 
 // Thread-safe (no global state) as long as two calls do not write the
 // same arrays.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_contact_forces(const struct dem2d_contact_law *law,
@@ -566,7 +562,7 @@ dem2d_status dem2d_contact_forces(const struct dem2d_contact_law *law,
 // Ownership: everything is borrowed for the call only. Thread-safe as long
 // as two calls do not write the same arrays.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_integrate_drift(const struct dem2d_integrate_params *params,
@@ -596,7 +592,7 @@ dem2d_status dem2d_integrate_drift(const struct dem2d_integrate_params *params,
 // Ownership: everything is borrowed for the call only. Thread-safe as long
 // as two calls do not write the same arrays.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_integrate_kick(const struct dem2d_integrate_params *params,
@@ -618,7 +614,7 @@ dem2d_status dem2d_integrate_kick(const struct dem2d_integrate_params *params,
 //
 // Ownership: everything is borrowed for the call only. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_critical_time_step(const struct dem2d_contact_law *law,
@@ -646,7 +642,7 @@ dem2d_status dem2d_critical_time_step(const struct dem2d_contact_law *law,
 //
 // Ownership: everything is borrowed for the call only. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_contact_stress(struct dem2d_slice_f64 x,
@@ -665,7 +661,7 @@ dem2d_status dem2d_contact_stress(struct dem2d_slice_f64 x,
 // Ownership: `config` is borrowed for the call. NULL gives
 // `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -679,7 +675,7 @@ dem2d_status dem2d_scene_config_default(struct dem2d_scene_config *config);
 // `DEM2D_STATUS_NULL_POINTER`; invalid fields their own codes.
 // Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -693,7 +689,7 @@ dem2d_status dem2d_scene_new(const struct dem2d_scene_config *config, struct dem
 // `DEM2D_STATUS_INVALID_HANDLE`; a second release likewise).
 // Not thread-safe on one scene.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -706,7 +702,7 @@ dem2d_status dem2d_scene_free(struct dem2d_scene *scene);
 // own code), sizes that overflow (`DEM2D_STATUS_CAPACITY_EXCEEDED`).
 // Ownership: both pointers are borrowed for the call. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_scene_size_bytes(const struct dem2d_scene_config *config, size_t *bytes);
@@ -723,7 +719,7 @@ dem2d_status dem2d_scene_size_bytes(const struct dem2d_scene_config *config, siz
 // is written (neither `*scene` nor the buffer). NULL pointers give
 // `DEM2D_STATUS_NULL_POINTER`. Thread-safe (for distinct buffers).
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes: `buffer` for `len` bytes for the life of the
 // scene.
@@ -749,7 +745,7 @@ dem2d_status dem2d_scene_init_in(const struct dem2d_scene_config *config,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -769,7 +765,7 @@ dem2d_status dem2d_scene_add_disk(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -785,7 +781,7 @@ dem2d_status dem2d_scene_len(struct dem2d_scene *scene, size_t *len);
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -797,7 +793,7 @@ dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
 
 // Advances the scene by `dt`; `stats` (may be NULL) receives what the step
 // measured. On error nothing is written and the scene is as before the
-// step (see the Rust `Scene::step`). Not thread-safe on one scene.
+// step. Not thread-safe on one scene.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -806,7 +802,7 @@ dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -814,7 +810,7 @@ dem2d_status dem2d_scene_step(struct dem2d_scene *scene, double dt, struct dem2d
 
 // Advances the scene by up to `steps` steps of `dt` in one call, each a
 // transaction as in `dem2d_scene_step`, and stops at the first step that
-// fails (see the Rust `Scene::run`). Only the last step computes the
+// fails. Only the last step computes the
 // statistics that cost a pass of their own (kinetic energies, unbalanced
 // and mean contact force); the state is bit for bit that of the same
 // steps taken one by one. `done` (may be NULL) receives the number of
@@ -830,7 +826,7 @@ dem2d_status dem2d_scene_step(struct dem2d_scene *scene, double dt, struct dem2d
 // `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
 // scene; distinct scenes may be used from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -850,7 +846,7 @@ dem2d_status dem2d_scene_run(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -867,7 +863,7 @@ dem2d_status dem2d_scene_critical_time_step(struct dem2d_scene *scene, double *d
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -883,7 +879,7 @@ dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, si
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -899,7 +895,7 @@ dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, si
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -919,7 +915,7 @@ dem2d_status dem2d_scene_stress(struct dem2d_scene *scene, int32_t kinetic, doub
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -940,7 +936,7 @@ dem2d_status dem2d_scene_set_contact_law(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -957,7 +953,7 @@ dem2d_status dem2d_scene_set_velocity_gradient(struct dem2d_scene *scene, const 
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -975,7 +971,7 @@ dem2d_status dem2d_scene_get_cell(struct dem2d_scene *scene, double *h);
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1001,7 +997,7 @@ dem2d_status dem2d_scene_get_spins(struct dem2d_scene *scene, double *omega, siz
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1019,7 +1015,7 @@ dem2d_status dem2d_scene_get_contacts(struct dem2d_scene *scene,
 // Ownership: `options` is borrowed for the call; NULL gives
 // `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // A non-NULL pointer must be valid for writes for the call.
 dem2d_status dem2d_voidcell_options_default(struct dem2d_voidcell_options *options);
 
@@ -1031,7 +1027,7 @@ dem2d_status dem2d_voidcell_options_default(struct dem2d_voidcell_options *optio
 // (`DEM2D_STATUS_CAPACITY_EXCEEDED`). Ownership: `bytes` is borrowed for
 // the call. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // A non-NULL pointer must be valid for writes for the call.
 dem2d_status dem2d_voidcell_workspace_size(size_t n_particles, size_t n_contacts, size_t *bytes);
 
@@ -1040,11 +1036,11 @@ dem2d_status dem2d_voidcell_workspace_size(size_t n_particles, size_t n_contacts
 // always large enough. Ownership: `cells` is borrowed for the call; NULL
 // gives `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // A non-NULL pointer must be valid for writes for the call.
 dem2d_status dem2d_voidcell_max_cells(size_t n_contacts, size_t *cells);
 
-// Runs the void-cell analysis (see the Rust `voidcell::analyse`): the
+// Runs the void-cell analysis: the
 // load-bearing particle graph, its cells, their geometry and kinematics,
 // the assembly means and the structures; copies the per-cell tables the
 // caller asks for into `cells` and the scalars into `*summary`.
@@ -1075,7 +1071,7 @@ dem2d_status dem2d_voidcell_max_cells(size_t n_contacts, size_t *cells);
 // allocates and frees the workspace and the tables. Thread-safe as long as
 // concurrent calls use distinct workspaces and tables.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_voidcell_analyse(const struct dem2d_voidcell_input *assembly,
@@ -1105,7 +1101,7 @@ dem2d_status dem2d_voidcell_analyse(const struct dem2d_voidcell_input *assembly,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1136,7 +1132,7 @@ dem2d_status dem2d_scene_add_line_wall(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1161,7 +1157,7 @@ dem2d_status dem2d_scene_add_segment_wall(struct dem2d_scene *scene,
 // changes. Not thread-safe on one scene; distinct scenes may be used from
 // distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // A scene pointer must come from `dem2d_scene_new` or
 // `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_set_wall_velocity(struct dem2d_scene *scene,
@@ -1189,7 +1185,7 @@ dem2d_status dem2d_scene_set_wall_velocity(struct dem2d_scene *scene,
 // changes. Not thread-safe on one scene; distinct scenes may be used from
 // distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // A scene pointer must come from `dem2d_scene_new` or
 // `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_set_wall_end_velocities(struct dem2d_scene *scene,
@@ -1208,7 +1204,7 @@ dem2d_status dem2d_scene_set_wall_end_velocities(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1226,7 +1222,7 @@ dem2d_status dem2d_scene_wall_count(struct dem2d_scene *scene, size_t *n_walls);
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1245,7 +1241,7 @@ dem2d_status dem2d_scene_get_walls(struct dem2d_scene *scene, struct dem2d_wall 
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1273,7 +1269,7 @@ dem2d_status dem2d_scene_get_wall_forces(struct dem2d_scene *scene, double *f, s
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1306,7 +1302,7 @@ dem2d_status dem2d_scene_get_wall_contacts(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1334,7 +1330,7 @@ dem2d_status dem2d_scene_wall_stress(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.

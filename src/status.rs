@@ -1,10 +1,11 @@
 //! The one status type of the crate, shared by the Rust API (as the error
 //! of [`Result`]) and the C ABI (as `dem2d_status`).
 //!
-//! Numbers are never reused: a retired code stays here as a comment.
+//! Numbers are never reused: a retired code stays here as a comment. The
+//! Rust API never returns `Err(Status::Ok)`.
 
 /// Outcome of an operation. `Ok` (0) is success; every other value is an
-/// error. The Rust API never returns `Err(Status::Ok)`.
+/// error.
 #[repr(i32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Status {

@@ -114,7 +114,7 @@ struct BodiesIn<'a> {
     inv_mass: &'a [Real],
 }
 
-/// # Safety
+/// Caller's obligations:
 /// The slices of `b` must be valid as their documentation says.
 unsafe fn bodies_in<'a>(b: &dem2d_bodies) -> Result<BodiesIn<'a>> {
     // SAFETY: forwarded contract.
@@ -235,7 +235,7 @@ fn run_forces<L: ContactLaw>(
 /// `DEM2D_STATUS_NULL_POINTER`. Invalid parameters give their codes.
 /// Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call.
 #[no_mangle]
@@ -286,7 +286,7 @@ pub unsafe extern "C" fn dem2d_contact_law_history_len(
 /// Thread-safe (no global state) as long as two calls do not write the
 /// same arrays.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call.
 #[no_mangle]
@@ -486,7 +486,7 @@ fn positive(v: &[f64]) -> Result<()> {
 /// Ownership: everything is borrowed for the call only. Thread-safe as long
 /// as two calls do not write the same arrays.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call.
 #[no_mangle]
@@ -592,7 +592,7 @@ pub unsafe extern "C" fn dem2d_integrate_drift(
 /// Ownership: everything is borrowed for the call only. Thread-safe as long
 /// as two calls do not write the same arrays.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call.
 #[no_mangle]
@@ -678,7 +678,7 @@ pub unsafe extern "C" fn dem2d_integrate_kick(
 ///
 /// Ownership: everything is borrowed for the call only. Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call.
 #[no_mangle]
@@ -722,7 +722,7 @@ pub unsafe extern "C" fn dem2d_critical_time_step(
 ///
 /// Ownership: everything is borrowed for the call only. Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call.
 #[no_mangle]

@@ -10,6 +10,10 @@
 //! stateless functions are safe to call concurrently (there is no global
 //! state).
 #![allow(non_camel_case_types)]
+// The header is the documentation a C reader sees: each function states its
+// pointer contract under "Caller's obligations:" rather than a Rust
+// `# Safety` heading.
+#![allow(clippy::missing_safety_doc)]
 
 mod boundary;
 mod kernels;
@@ -39,7 +43,7 @@ pub const DEM2D_VERSION_PATCH: u32 = 0;
 /// be NULL (`DEM2D_STATUS_NULL_POINTER`; nothing is written then).
 /// Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for writes of a `uint32_t` for the
 /// duration of the call.
 #[no_mangle]

@@ -48,7 +48,7 @@ pub struct dem2d_scene_config {
     pub thickness: f64,
 }
 
-/// What one step measured (see the Rust `StepStats`).
+/// What one step measured.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct dem2d_step_stats {
@@ -160,7 +160,7 @@ impl dem2d_scene_config {
 /// Ownership: `config` is borrowed for the call. NULL gives
 /// `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -198,7 +198,7 @@ pub unsafe extern "C" fn dem2d_scene_config_default(config: *mut dem2d_scene_con
 /// `DEM2D_STATUS_NULL_POINTER`; invalid fields their own codes.
 /// Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -233,7 +233,7 @@ pub unsafe extern "C" fn dem2d_scene_new(
 /// `DEM2D_STATUS_INVALID_HANDLE`; a second release likewise).
 /// Not thread-safe on one scene.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -267,7 +267,7 @@ pub unsafe extern "C" fn dem2d_scene_free(scene: *mut dem2d_scene) -> Status {
 /// own code), sizes that overflow (`DEM2D_STATUS_CAPACITY_EXCEEDED`).
 /// Ownership: both pointers are borrowed for the call. Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call.
 #[no_mangle]
@@ -300,7 +300,7 @@ pub unsafe extern "C" fn dem2d_scene_size_bytes(
 /// is written (neither `*scene` nor the buffer). NULL pointers give
 /// `DEM2D_STATUS_NULL_POINTER`. Thread-safe (for distinct buffers).
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes: `buffer` for `len` bytes for the life of the
 /// scene.
@@ -353,7 +353,7 @@ pub unsafe extern "C" fn dem2d_scene_init_in(
 
 /// A live handle, or `InvalidHandle` / `NullPointer`.
 ///
-/// # Safety
+/// Caller's obligations:
 /// A non-null `s` must point to a handle from `dem2d_scene_new` or
 /// `dem2d_scene_init_in` (released or not), not used elsewhere meanwhile.
 pub(super) unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
@@ -382,7 +382,7 @@ pub(super) unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'st
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -416,7 +416,7 @@ pub unsafe extern "C" fn dem2d_scene_add_disk(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -442,7 +442,7 @@ pub unsafe extern "C" fn dem2d_scene_len(scene: *mut dem2d_scene, len: *mut usiz
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -468,7 +468,7 @@ pub unsafe extern "C" fn dem2d_scene_set_motion(
 
 /// Advances the scene by `dt`; `stats` (may be NULL) receives what the step
 /// measured. On error nothing is written and the scene is as before the
-/// step (see the Rust `Scene::step`). Not thread-safe on one scene.
+/// step. Not thread-safe on one scene.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -477,7 +477,7 @@ pub unsafe extern "C" fn dem2d_scene_set_motion(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -501,7 +501,7 @@ pub unsafe extern "C" fn dem2d_scene_step(
 
 /// Advances the scene by up to `steps` steps of `dt` in one call, each a
 /// transaction as in `dem2d_scene_step`, and stops at the first step that
-/// fails (see the Rust `Scene::run`). Only the last step computes the
+/// fails. Only the last step computes the
 /// statistics that cost a pass of their own (kinetic energies, unbalanced
 /// and mean contact force); the state is bit for bit that of the same
 /// steps taken one by one. `done` (may be NULL) receives the number of
@@ -517,7 +517,7 @@ pub unsafe extern "C" fn dem2d_scene_step(
 /// `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
 /// scene; distinct scenes may be used from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -564,7 +564,7 @@ pub unsafe extern "C" fn dem2d_scene_run(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -594,7 +594,7 @@ pub unsafe extern "C" fn dem2d_scene_critical_time_step(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -623,7 +623,7 @@ pub unsafe extern "C" fn dem2d_scene_get_positions(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -652,7 +652,7 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -686,7 +686,7 @@ pub unsafe extern "C" fn dem2d_scene_stress(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -718,7 +718,7 @@ pub unsafe extern "C" fn dem2d_scene_set_contact_law(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -745,7 +745,7 @@ pub unsafe extern "C" fn dem2d_scene_set_velocity_gradient(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -773,7 +773,7 @@ pub unsafe extern "C" fn dem2d_scene_get_cell(scene: *mut dem2d_scene, h: *mut f
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -829,7 +829,7 @@ fn copy_by_id(ids: &[u32], v: &[Vec2], dst: &mut [f64]) -> Result<()> {
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.

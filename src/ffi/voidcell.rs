@@ -158,7 +158,7 @@ pub struct dem2d_voidcell_summary {
 /// Ownership: `options` is borrowed for the call; NULL gives
 /// `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// A non-NULL pointer must be valid for writes for the call.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_voidcell_options_default(
@@ -192,7 +192,7 @@ pub unsafe extern "C" fn dem2d_voidcell_options_default(
 /// (`DEM2D_STATUS_CAPACITY_EXCEEDED`). Ownership: `bytes` is borrowed for
 /// the call. Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// A non-NULL pointer must be valid for writes for the call.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_voidcell_workspace_size(
@@ -216,7 +216,7 @@ pub unsafe extern "C" fn dem2d_voidcell_workspace_size(
 /// always large enough. Ownership: `cells` is borrowed for the call; NULL
 /// gives `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// A non-NULL pointer must be valid for writes for the call.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_voidcell_max_cells(n_contacts: usize, cells: *mut usize) -> Status {
@@ -266,7 +266,7 @@ fn options_in(o: &dem2d_voidcell_options) -> Result<(Options, f64, SlipSense)> {
     Ok((opts, o.slip_beta, sense))
 }
 
-/// Runs the void-cell analysis (see the Rust `voidcell::analyse`): the
+/// Runs the void-cell analysis: the
 /// load-bearing particle graph, its cells, their geometry and kinematics,
 /// the assembly means and the structures; copies the per-cell tables the
 /// caller asks for into `cells` and the scalars into `*summary`.
@@ -297,7 +297,7 @@ fn options_in(o: &dem2d_voidcell_options) -> Result<(Options, f64, SlipSense)> {
 /// allocates and frees the workspace and the tables. Thread-safe as long as
 /// concurrent calls use distinct workspaces and tables.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call.
 #[no_mangle]

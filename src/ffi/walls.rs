@@ -56,7 +56,7 @@ impl From<&Wall> for dem2d_wall {
 
 /// Writes a new wall's index through `index` (NULL allowed).
 ///
-/// # Safety
+/// Caller's obligations:
 /// A non-null `index` must be valid for a write of a `uint32_t`.
 unsafe fn added(k: usize, index: *mut u32) -> Result<()> {
     let k = u32::try_from(k).map_err(|_| Status::CapacityExceeded)?;
@@ -86,7 +86,7 @@ unsafe fn added(k: usize, index: *mut u32) -> Result<()> {
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -128,7 +128,7 @@ pub unsafe extern "C" fn dem2d_scene_add_line_wall(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -164,7 +164,7 @@ pub unsafe extern "C" fn dem2d_scene_add_segment_wall(
 /// changes. Not thread-safe on one scene; distinct scenes may be used from
 /// distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// A scene pointer must come from `dem2d_scene_new` or
 /// `dem2d_scene_init_in`.
 #[no_mangle]
@@ -201,7 +201,7 @@ pub unsafe extern "C" fn dem2d_scene_set_wall_velocity(
 /// changes. Not thread-safe on one scene; distinct scenes may be used from
 /// distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// A scene pointer must come from `dem2d_scene_new` or
 /// `dem2d_scene_init_in`.
 #[no_mangle]
@@ -229,7 +229,7 @@ pub unsafe extern "C" fn dem2d_scene_set_wall_end_velocities(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -260,7 +260,7 @@ pub unsafe extern "C" fn dem2d_scene_wall_count(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -297,7 +297,7 @@ pub unsafe extern "C" fn dem2d_scene_get_walls(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -345,7 +345,7 @@ pub unsafe extern "C" fn dem2d_scene_get_wall_forces(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -433,7 +433,7 @@ fn area_of(area: f64) -> Result<f64> {
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -476,7 +476,7 @@ pub unsafe extern "C" fn dem2d_scene_wall_stress(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
