@@ -12,12 +12,21 @@
 #include <math.h>
 #include <stdio.h>
 
+/* What a program that needs this version's API checks at compile time. */
+#if !defined(DEM2D_VERSION_NUMBER) || DEM2D_VERSION_NUMBER < 300
+#error "dem2d 0.3.0 or later is required"
+#endif
+
 int main(void) {
     uint32_t major, minor, patch;
     CHECK(dem2d_version(&major, &minor, &patch));
     if (major != DEM2D_VERSION_MAJOR || minor != DEM2D_VERSION_MINOR ||
         patch != DEM2D_VERSION_PATCH) {
         fprintf(stderr, "header and library versions differ\n");
+        return 1;
+    }
+    if (DEM2D_VERSION_NUMBER != major * 10000u + minor * 100u + patch) {
+        fprintf(stderr, "DEM2D_VERSION_NUMBER disagrees with dem2d_version\n");
         return 1;
     }
 

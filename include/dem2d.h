@@ -18,10 +18,14 @@
 #define DEM2D_VERSION_MAJOR 0
 
 // Minor version of the library, as in `Cargo.toml`.
-#define DEM2D_VERSION_MINOR 2
+#define DEM2D_VERSION_MINOR 3
 
 // Patch version of the library, as in `Cargo.toml`.
 #define DEM2D_VERSION_PATCH 0
+
+// The version as one number, `major * 10000 + minor * 100 + patch`, for
+// preprocessor checks: `#if DEM2D_VERSION_NUMBER >= 300` (0.3.0 or later).
+#define DEM2D_VERSION_NUMBER (((DEM2D_VERSION_MAJOR * 10000) + (DEM2D_VERSION_MINOR * 100)) + DEM2D_VERSION_PATCH)
 
 // `dem2d_contact_law.kind`: linear normal spring-dashpot, no friction, no
 // history (`kt` and `mu` ignored).

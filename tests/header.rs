@@ -49,6 +49,11 @@ fn header_version_macros_match_cargo() {
         let line = format!("#define {name} {val}");
         assert!(h.contains(&line), "header lacks `{line}`");
     }
+    // The one-number form is an expression of the three (checked against
+    // `dem2d_version()` by examples-c/two_disks.c).
+    assert!(h.contains(
+        "#define DEM2D_VERSION_NUMBER (((DEM2D_VERSION_MAJOR * 10000) + (DEM2D_VERSION_MINOR * 100)) + DEM2D_VERSION_PATCH)"
+    ));
 }
 
 /// The C view of the header: comments removed, and the `__cplusplus`

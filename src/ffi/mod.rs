@@ -33,9 +33,13 @@ use crate::status::Status;
 /// Major version of the library, as in `Cargo.toml`.
 pub const DEM2D_VERSION_MAJOR: u32 = 0;
 /// Minor version of the library, as in `Cargo.toml`.
-pub const DEM2D_VERSION_MINOR: u32 = 2;
+pub const DEM2D_VERSION_MINOR: u32 = 3;
 /// Patch version of the library, as in `Cargo.toml`.
 pub const DEM2D_VERSION_PATCH: u32 = 0;
+/// The version as one number, `major * 10000 + minor * 100 + patch`, for
+/// preprocessor checks: `#if DEM2D_VERSION_NUMBER >= 300` (0.3.0 or later).
+pub const DEM2D_VERSION_NUMBER: u32 =
+    DEM2D_VERSION_MAJOR * 10000 + DEM2D_VERSION_MINOR * 100 + DEM2D_VERSION_PATCH;
 
 /// Writes the library's version.
 ///
@@ -159,6 +163,12 @@ mod tests {
                 DEM2D_VERSION_PATCH
             ),
             crate::VERSION
+        );
+        let (a, b, c) = crate::VERSION;
+        assert_eq!(DEM2D_VERSION_NUMBER, a * 10000 + b * 100 + c);
+        assert!(
+            b < 100 && c < 100,
+            "the version number needs two digits each"
         );
     }
 }
