@@ -213,7 +213,7 @@ int main(int argc, char **argv) {
         in.pairs = dem2d_slice_u32{pairs.data(), pairs.size()};
         in.shifts = dem2d_slice_i32{shifts.data(), shifts.size()};
         in.normal_forces = cs(fnormal);
-        in.periodic = 1;
+        in.periodic = DEM2D_CELL_PERIODIC;
         in.h[0] = hx; in.h[1] = 0.0; in.h[2] = 0.0; in.h[3] = hy;
         in.cell_gradient[0] = L->domain->h_rate[0] / hx;
         in.cell_gradient[1] = 0.0;

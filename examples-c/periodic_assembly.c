@@ -223,7 +223,7 @@ static int kernels_refuse_bad_input(void) {
     ip.integrator = 5;
     EXPECT(dem2d_integrate_drift(&ip, mx, mv, mth, mw, cf, ct, cim, cii),
            DEM2D_STATUS_INVALID_ARGUMENT);
-    ip.integrator = 0;
+    ip.integrator = DEM2D_INTEGRATOR_VELOCITY_VERLET;
     ip.dt = 0.0;
     EXPECT(dem2d_integrate_kick(&ip, mv, mw, sf, st, cim, cii), DEM2D_STATUS_INVALID_ARGUMENT);
     ip.dt = 1e-3;

@@ -89,7 +89,7 @@ static struct dem2d_voidcell_input input_of(const struct assembly *a) {
     in.shifts.len = 2 * a->nc;
     in.normal_forces.data = a->f;
     in.normal_forces.len = a->nc;
-    in.periodic = 1;
+    in.periodic = DEM2D_CELL_PERIODIC;
     memcpy(in.h, a->h, sizeof in.h);
     memcpy(in.cell_gradient, a->l, sizeof in.cell_gradient);
     in.motion.data = a->u;
@@ -177,7 +177,7 @@ int main(int argc, char **argv) {
     struct dem2d_voidcell_options opt;
     CHECK(dem2d_voidcell_options_default(&opt));
     opt.slip_beta = 0.5;
-    opt.slip_sense = -1;
+    opt.slip_sense = DEM2D_SLIP_MINUS;
     struct dem2d_voidcell_summary sum, sum0;
 
     /* Size query: a one-row table is too small; *n_cells says how many. */

@@ -201,7 +201,7 @@ int main(void) {
 
     CHECK(dem2d_scene_config_default(&cfg));
     cfg.max_particles = MAX_DISKS;
-    cfg.periodic = 0; /* an open box, for binning */
+    cfg.periodic = DEM2D_CELL_OPEN; /* the cell is only the box for binning */
     cfg.cell[0] = 10.0;
     cfg.cell[3] = 10.0;
     cfg.origin[0] = -5.0;

@@ -27,6 +27,41 @@
 // preprocessor checks: `#if DEM2D_VERSION_NUMBER >= 300` (0.3.0 or later).
 #define DEM2D_VERSION_NUMBER (((DEM2D_VERSION_MAJOR * 10000) + (DEM2D_VERSION_MINOR * 100)) + DEM2D_VERSION_PATCH)
 
+// `integrator`: velocity Verlet (kick-drift-kick), second order,
+// symplectic (LAMMPS `nve/sphere`); the default.
+#define DEM2D_INTEGRATOR_VELOCITY_VERLET 0
+
+// `integrator`: symplectic Euler, the central-difference / leapfrog
+// scheme of PFC and YADE (velocities at half steps).
+#define DEM2D_INTEGRATOR_SYMPLECTIC_EULER 1
+
+// `integrator`: forward (explicit) Euler, first order and unstable for
+// any undamped oscillation; the known-bad reference.
+#define DEM2D_INTEGRATOR_FORWARD_EULER 2
+
+// `periodic`: an open domain (the cell is only the box used for binning).
+#define DEM2D_CELL_OPEN 0
+
+// `periodic`: a periodic cell whose columns are the cell vectors.
+#define DEM2D_CELL_PERIODIC 1
+
+// `dem2d_voidcell_options.contact_point`: the contact point splits the
+// branch vector in proportion to the radii, at `r_i / (r_i + r_j)` of it
+// from `x_i` (the default).
+#define DEM2D_CONTACT_POINT_RADIUS_SPLIT 0
+
+// `dem2d_voidcell_options.contact_point`: the contact point is the branch
+// midpoint.
+#define DEM2D_CONTACT_POINT_MIDPOINT 1
+
+// `dem2d_voidcell_options.slip_sense`: `beta+`, slip direction
+// `(cos b, sin b)` (the default).
+#define DEM2D_SLIP_PLUS 1
+
+// `dem2d_voidcell_options.slip_sense`: `beta-`, the mirror image, slip
+// direction `(cos b, -sin b)`.
+#define DEM2D_SLIP_MINUS (0 - 1)
+
 // `dem2d_contact_law.kind`: linear normal spring-dashpot, no friction, no
 // history (`kt` and `mu` ignored).
 #define DEM2D_LAW_FRICTIONLESS 0
@@ -217,7 +252,8 @@ typedef struct dem2d_force_stats {
 
 // Parameters of the stateless integration kernels.
 typedef struct dem2d_integrate_params {
-  // 0 velocity Verlet, 1 symplectic Euler, 2 forward Euler.
+  // `DEM2D_INTEGRATOR_VELOCITY_VERLET` (0), `_SYMPLECTIC_EULER` (1) or
+  // `_FORWARD_EULER` (2).
   int32_t integrator;
   // Time step (time, > 0).
   double dt;
@@ -247,7 +283,8 @@ typedef struct dem2d_scene_config {
   double cell[4];
   // Lower-left corner of the cell (length).
   double origin[2];
-  // 1 for a periodic cell, 0 for an open box.
+  // `DEM2D_CELL_PERIODIC` (1) for a periodic cell, `DEM2D_CELL_OPEN` (0)
+  // for an open box.
   int32_t periodic;
   // Normal stiffness (force / length, > 0).
   double kn;
@@ -258,7 +295,8 @@ typedef struct dem2d_scene_config {
   double mu;
   // Normal damping ratio in `[0, 1)`.
   double damping_ratio;
-  // 0 velocity Verlet, 1 symplectic Euler, 2 forward Euler.
+  // `DEM2D_INTEGRATOR_VELOCITY_VERLET` (0), `_SYMPLECTIC_EULER` (1) or
+  // `_FORWARD_EULER` (2).
   int32_t integrator;
   // Local (PFC) damping coefficient in `[0, 1)`.
   double local_damping;
@@ -298,8 +336,9 @@ typedef struct dem2d_step_stats {
 typedef struct dem2d_voidcell_options {
   // A contact bears load when its normal force exceeds this (default 0).
   double force_threshold;
-  // 0: contact points split the branch in proportion to the radii
-  // (default); 1: at the branch midpoint.
+  // `DEM2D_CONTACT_POINT_RADIUS_SPLIT` (0): contact points split the
+  // branch in proportion to the radii (default);
+  // `DEM2D_CONTACT_POINT_MIDPOINT` (1): at the branch midpoint.
   int32_t contact_point;
   // 1 to include the particle spins in the contact-point form of the
   // gradient (default 0).
@@ -317,7 +356,8 @@ typedef struct dem2d_voidcell_options {
   double d50;
   // Slip angle `beta` of the slip filter (radians, default 0).
   double slip_beta;
-  // Slip sense: +1 (`beta+`, default) or -1 (`beta-`).
+  // Slip sense: `DEM2D_SLIP_PLUS` (+1, `beta+`, default) or
+  // `DEM2D_SLIP_MINUS` (-1, `beta-`).
   int32_t slip_sense;
 } dem2d_voidcell_options;
 
@@ -338,7 +378,8 @@ typedef struct dem2d_voidcell_input {
   // Normal force of each contact (`nc`, compression positive): a contact
   // bears load when its force exceeds the threshold.
   struct dem2d_slice_f64 normal_forces;
-  // 1 for a periodic cell `h`, 0 for an open plane (shifts must be 0).
+  // `DEM2D_CELL_PERIODIC` (1) for a periodic cell `h`, `DEM2D_CELL_OPEN`
+  // (0) for an open plane (shifts must be 0).
   int32_t periodic;
   // Cell matrix, row-major `{h11, h12, h21, h22}`, columns the cell
   // vectors, `det h > 0` (periodic only; ignored otherwise).

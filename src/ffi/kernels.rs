@@ -83,7 +83,8 @@ pub struct dem2d_force_stats {
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
 pub struct dem2d_integrate_params {
-    /// 0 velocity Verlet, 1 symplectic Euler, 2 forward Euler.
+    /// `DEM2D_INTEGRATOR_VELOCITY_VERLET` (0), `_SYMPLECTIC_EULER` (1) or
+    /// `_FORWARD_EULER` (2).
     pub integrator: i32,
     /// Time step (time, > 0).
     pub dt: f64,

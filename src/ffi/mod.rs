@@ -16,12 +16,14 @@
 #![allow(clippy::missing_safety_doc)]
 
 mod boundary;
+mod constants;
 mod kernels;
 mod scene;
 mod types;
 mod voidcell;
 mod walls;
 
+pub use constants::*;
 pub use kernels::*;
 pub use scene::*;
 pub use types::*;

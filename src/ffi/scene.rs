@@ -23,7 +23,8 @@ pub struct dem2d_scene_config {
     pub cell: [f64; 4],
     /// Lower-left corner of the cell (length).
     pub origin: [f64; 2],
-    /// 1 for a periodic cell, 0 for an open box.
+    /// `DEM2D_CELL_PERIODIC` (1) for a periodic cell, `DEM2D_CELL_OPEN` (0)
+    /// for an open box.
     pub periodic: i32,
     /// Normal stiffness (force / length, > 0).
     pub kn: f64,
@@ -34,7 +35,8 @@ pub struct dem2d_scene_config {
     pub mu: f64,
     /// Normal damping ratio in `[0, 1)`.
     pub damping_ratio: f64,
-    /// 0 velocity Verlet, 1 symplectic Euler, 2 forward Euler.
+    /// `DEM2D_INTEGRATOR_VELOCITY_VERLET` (0), `_SYMPLECTIC_EULER` (1) or
+    /// `_FORWARD_EULER` (2).
     pub integrator: i32,
     /// Local (PFC) damping coefficient in `[0, 1)`.
     pub local_damping: f64,
@@ -106,7 +108,7 @@ const _: () = assert!(core::mem::align_of::<dem2d_scene>() <= 8);
 const HANDLE_BYTES: usize = core::mem::size_of::<dem2d_scene>().div_ceil(8) * 8;
 
 impl dem2d_scene_config {
-    fn to_rust(self) -> Result<(Capacities, StepParams, Cell)> {
+    pub(super) fn to_rust(self) -> Result<(Capacities, StepParams, Cell)> {
         if self.max_particles == 0 {
             return Err(Status::InvalidArgument);
         }

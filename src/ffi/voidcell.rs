@@ -31,7 +31,8 @@ pub struct dem2d_voidcell_input {
     /// Normal force of each contact (`nc`, compression positive): a contact
     /// bears load when its force exceeds the threshold.
     pub normal_forces: dem2d_slice_f64,
-    /// 1 for a periodic cell `h`, 0 for an open plane (shifts must be 0).
+    /// `DEM2D_CELL_PERIODIC` (1) for a periodic cell `h`, `DEM2D_CELL_OPEN`
+    /// (0) for an open plane (shifts must be 0).
     pub periodic: i32,
     /// Cell matrix, row-major `{h11, h12, h21, h22}`, columns the cell
     /// vectors, `det h > 0` (periodic only; ignored otherwise).
@@ -53,8 +54,9 @@ pub struct dem2d_voidcell_input {
 pub struct dem2d_voidcell_options {
     /// A contact bears load when its normal force exceeds this (default 0).
     pub force_threshold: f64,
-    /// 0: contact points split the branch in proportion to the radii
-    /// (default); 1: at the branch midpoint.
+    /// `DEM2D_CONTACT_POINT_RADIUS_SPLIT` (0): contact points split the
+    /// branch in proportion to the radii (default);
+    /// `DEM2D_CONTACT_POINT_MIDPOINT` (1): at the branch midpoint.
     pub contact_point: i32,
     /// 1 to include the particle spins in the contact-point form of the
     /// gradient (default 0).
@@ -72,7 +74,8 @@ pub struct dem2d_voidcell_options {
     pub d50: f64,
     /// Slip angle `beta` of the slip filter (radians, default 0).
     pub slip_beta: f64,
-    /// Slip sense: +1 (`beta+`, default) or -1 (`beta-`).
+    /// Slip sense: `DEM2D_SLIP_PLUS` (+1, `beta+`, default) or
+    /// `DEM2D_SLIP_MINUS` (-1, `beta-`).
     pub slip_sense: i32,
 }
 
@@ -227,7 +230,7 @@ pub unsafe extern "C" fn dem2d_voidcell_max_cells(n_contacts: usize, cells: *mut
     })
 }
 
-fn options_in(o: &dem2d_voidcell_options) -> Result<(Options, f64, SlipSense)> {
+pub(super) fn options_in(o: &dem2d_voidcell_options) -> Result<(Options, f64, SlipSense)> {
     finite(&[
         o.force_threshold,
         o.rigid_fraction,
