@@ -148,6 +148,28 @@ typedef int32_t dem2d_status;
 // `dem2d_scene_free`.
 typedef struct dem2d_scene dem2d_scene;
 
+// What one step measured.
+typedef struct dem2d_step_stats {
+  // Touching disk-disk contacts.
+  size_t contacts;
+  // Touching disk-wall contacts.
+  size_t wall_contacts;
+  // Mean contact force magnitude (force).
+  double mean_contact_force;
+  // Mean undamped resultant force per particle (force).
+  double mean_unbalanced_force;
+  // Their ratio, the equilibrium criterion.
+  double unbalanced_ratio;
+  // Translational kinetic energy (energy).
+  double kinetic_translational;
+  // Rotational kinetic energy (energy).
+  double kinetic_rotational;
+  // Largest overlap over the smaller radius.
+  double max_overlap_ratio;
+  // 1 when the pair list was rebuilt.
+  int32_t rebuilt;
+} dem2d_step_stats;
+
 // A contact law and its parameters.
 typedef struct dem2d_contact_law {
   // `DEM2D_LAW_FRICTIONLESS` or `DEM2D_LAW_LINEAR_COULOMB`.
@@ -309,28 +331,6 @@ typedef struct dem2d_scene_config {
   // Disk thickness (length, > 0).
   double thickness;
 } dem2d_scene_config;
-
-// What one step measured.
-typedef struct dem2d_step_stats {
-  // Touching disk-disk contacts.
-  size_t contacts;
-  // Touching disk-wall contacts.
-  size_t wall_contacts;
-  // Mean contact force magnitude (force).
-  double mean_contact_force;
-  // Mean undamped resultant force per particle (force).
-  double mean_unbalanced_force;
-  // Their ratio, the equilibrium criterion.
-  double unbalanced_ratio;
-  // Translational kinetic energy (energy).
-  double kinetic_translational;
-  // Rotational kinetic energy (energy).
-  double kinetic_rotational;
-  // Largest overlap over the smaller radius.
-  double max_overlap_ratio;
-  // 1 when the pair list was rebuilt.
-  int32_t rebuilt;
-} dem2d_step_stats;
 
 // Analysis settings; fill with `dem2d_voidcell_options_default`.
 typedef struct dem2d_voidcell_options {
@@ -522,6 +522,39 @@ dem2d_status dem2d_version(uint32_t *major, uint32_t *minor, uint32_t *patch);
 // give "unknown status". The string is owned by the library and valid
 // forever: do not free it. Thread-safe.
 const char *dem2d_status_str(int32_t status);
+
+// Evaluates the contact and wall forces of the scene's current state
+// without advancing it (a step of zero length), so that the force, stress
+// and contact getters (`dem2d_scene_stress`, `dem2d_scene_stress_in_area`,
+// `dem2d_scene_wall_stress`, `dem2d_scene_get_contacts`,
+// `dem2d_scene_get_wall_forces`) describe the state as it is. Before the
+// first step, or after a change of disks, motion, walls or parameters,
+// they read the forces last evaluated (none at all before the first step:
+// zeros).
+//
+// Nothing moves: positions, velocities, spins, the cell, the time and the
+// step count are unchanged, and tangential springs are not incremented
+// (a contact that is already touching keeps its spring; a new one starts
+// at zero, as in a step). The pair list may be rebuilt. The next
+// `dem2d_scene_step` or `dem2d_scene_run` uses these forces instead of
+// evaluating them again, so calling this first changes no bit of what
+// the step computes. `stats` (may be NULL) receives what the evaluation
+// measured (the contact counts, mean forces and overlap; the kinetic
+// energies of the current velocities). On error (`DEM2D_STATUS_OVERLAP_TOO_LARGE`,
+// `DEM2D_STATUS_NON_FINITE_STATE`, `DEM2D_STATUS_CAPACITY_EXCEEDED`, ...)
+// nothing is written and the scene is as before the call.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene gives
+// `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
+// scene; distinct scenes may be used from distinct threads.
+//
+// Caller's obligations:
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_compute_forces(struct dem2d_scene *scene, struct dem2d_step_stats *stats);
 
 // Number of history values per contact the law stores, into `*len` (0
 // frictionless, 1 linear Coulomb): the history array of
@@ -931,7 +964,10 @@ dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, si
 dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, size_t len);
 
 // The average contact stress (tension positive), row-major into
-// `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+// `sigma[4]`; with `kinetic != 0` the kinetic term is included. It is the
+// stress of the forces last evaluated: before the first step, or after
+// disks were added or moved, call `dem2d_scene_compute_forces` first
+// (otherwise it reads zeros, or the forces of the last step).
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output

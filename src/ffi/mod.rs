@@ -17,6 +17,7 @@
 
 mod boundary;
 mod constants;
+mod evaluate;
 mod kernels;
 mod scene;
 mod types;
@@ -24,6 +25,7 @@ mod voidcell;
 mod walls;
 
 pub use constants::*;
+pub use evaluate::*;
 pub use kernels::*;
 pub use scene::*;
 pub use types::*;
@@ -136,6 +138,7 @@ mod tests {
             include_str!("kernels.rs"),
             include_str!("voidcell.rs"),
             include_str!("walls.rs"),
+            include_str!("evaluate.rs"),
         ];
         let mut seen = 0;
         for src in files {

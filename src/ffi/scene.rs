@@ -645,7 +645,10 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 }
 
 /// The average contact stress (tension positive), row-major into
-/// `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+/// `sigma[4]`; with `kinetic != 0` the kinetic term is included. It is the
+/// stress of the forces last evaluated: before the first step, or after
+/// disks were added or moved, call `dem2d_scene_compute_forces` first
+/// (otherwise it reads zeros, or the forces of the last step).
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
