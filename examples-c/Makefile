@@ -1,6 +1,6 @@
 # Builds the C examples against the static library.
-#   make            build the library (profile capi: release, panic = abort)
-#                   and the examples
+#   make            build the library (the top-level Makefile's `make lib`:
+#                   profile capi, release with panic = abort) and the examples
 #   make run        build and run them
 #   make liggghts   build and run the LIGGGHTS wrapper (needs liggghts,
 #                   libliggghts-dev and mpi-default-dev)
@@ -15,7 +15,7 @@ EXAMPLES := build/two_disks build/periodic_assembly build/voidcell_file build/wa
 all: $(EXAMPLES)
 
 $(LIBDIR)/libdem2d.a: $(wildcard $(ROOT)/src/*.rs $(ROOT)/src/*/*.rs)
-	cd $(ROOT) && cargo rustc --profile capi --lib --features capi --crate-type staticlib
+	$(MAKE) -C $(ROOT) lib
 
 build/%: %.c check.h $(LIBDIR)/libdem2d.a $(ROOT)/include/dem2d.h
 	mkdir -p build && $(CC) $(CFLAGS) -I$(ROOT)/include $< -o $@ $(LDLIBS)

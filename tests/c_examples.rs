@@ -11,28 +11,21 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Builds libdem2d.a once, in its own target directory (so the outer
-/// `cargo test` build lock is not contended).
+/// Builds the C library once with the shipped recipe (`make lib`, as
+/// `make install` does), in its own target directory (so the outer
+/// `cargo test` build lock is not contended); tests/install.rs shares it.
 fn staticlib() -> &'static Path {
     static LIB: OnceLock<PathBuf> = OnceLock::new();
     LIB.get_or_init(|| {
         let target = root().join("target/capi");
-        let status = Command::new(env!("CARGO"))
+        let status = Command::new("make")
             .current_dir(root())
-            .env("CARGO_TARGET_DIR", &target)
-            .args([
-                "rustc",
-                "--profile",
-                "capi",
-                "--lib",
-                "--features",
-                "capi",
-                "--crate-type",
-                "staticlib",
-            ])
+            .arg("lib")
+            .arg(format!("CARGO={}", env!("CARGO")))
+            .arg(format!("CARGO_TARGET_DIR={}", target.display()))
             .status()
-            .expect("cargo rustc");
-        assert!(status.success(), "building the static library failed");
+            .expect("make lib");
+        assert!(status.success(), "building the C library failed");
         target.join("capi/libdem2d.a")
     })
 }
