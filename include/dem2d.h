@@ -170,6 +170,62 @@ typedef struct dem2d_step_stats {
   int32_t rebuilt;
 } dem2d_step_stats;
 
+// A read-only array lent by the caller: `len` doubles at `data`.
+// `{NULL, 0}` is the empty array; `{NULL, n > 0}` is refused with
+// `DEM2D_STATUS_NULL_POINTER`.
+typedef struct dem2d_slice_f64 {
+  // First element (8-byte aligned), or NULL when `len` is 0.
+  const double *data;
+  // Number of doubles.
+  size_t len;
+} dem2d_slice_f64;
+
+// A read-only array of `len` unsigned 32-bit integers.
+typedef struct dem2d_slice_u32 {
+  // First element, or NULL when `len` is 0.
+  const uint32_t *data;
+  // Number of integers.
+  size_t len;
+} dem2d_slice_u32;
+
+// A read-only array of `len` signed 32-bit integers.
+typedef struct dem2d_slice_i32 {
+  // First element, or NULL when `len` is 0.
+  const int32_t *data;
+  // Number of integers.
+  size_t len;
+} dem2d_slice_i32;
+
+// A half pair list (each pair once): `np = pairs.len / 2`.
+typedef struct dem2d_pair_list {
+  // Particle indices `i0, j0, i1, j1, ...` (`2 np`, each `< n`).
+  struct dem2d_slice_u32 pairs;
+  // Image shifts `n0x, n0y, n1x, n1y, ...` (`2 np`), or empty when every
+  // shift is zero (an open domain, or ghost particles as in LAMMPS).
+  struct dem2d_slice_i32 shifts;
+} dem2d_pair_list;
+
+// The contact-normal fabric of a set of contacts (Li et al., eqs. 3-5;
+// Kanatani 1984), with unit normals `n_c = b_c / |b_c|` along the branch
+// vectors `b_c = x_j + h n - x_i`.
+typedef struct dem2d_fabric {
+  // Contacts counted, `N_c` (each pair once).
+  size_t contacts;
+  // Moment tensor (fabric tensor of the first kind)
+  // `N = (1 / N_c) sum n n`, row-major: symmetric, trace 1
+  // (dimensionless).
+  double moment[4];
+  // Fabric tensor of the third kind `D = 4 (N - I / 2)`, row-major:
+  // symmetric, traceless; the second kind is `F = I + D`.
+  double anisotropy[4];
+  // Magnitude `d >= 0` of `D`, its major eigenvalue (the
+  // Rothenburg-Bathurst `a`).
+  double magnitude;
+  // Major principal direction of `D` (radians counter-clockwise from the
+  // x axis, in `(-pi/2, pi/2]`; 0 when `d = 0`).
+  double direction;
+} dem2d_fabric;
+
 // A contact law and its parameters.
 typedef struct dem2d_contact_law {
   // `DEM2D_LAW_FRICTIONLESS` or `DEM2D_LAW_LINEAR_COULOMB`.
@@ -204,16 +260,6 @@ typedef struct dem2d_frame {
   double max_overlap_fraction;
 } dem2d_frame;
 
-// A read-only array lent by the caller: `len` doubles at `data`.
-// `{NULL, 0}` is the empty array; `{NULL, n > 0}` is refused with
-// `DEM2D_STATUS_NULL_POINTER`.
-typedef struct dem2d_slice_f64 {
-  // First element (8-byte aligned), or NULL when `len` is 0.
-  const double *data;
-  // Number of doubles.
-  size_t len;
-} dem2d_slice_f64;
-
 // The particles a contact-force evaluation reads; `n = radius.len`.
 typedef struct dem2d_bodies {
   // Positions `x0, y0, x1, y1, ...` (`2 n`, length).
@@ -228,31 +274,6 @@ typedef struct dem2d_bodies {
   // Inverse masses (`n`, 1 / mass, > 0).
   struct dem2d_slice_f64 inv_mass;
 } dem2d_bodies;
-
-// A read-only array of `len` unsigned 32-bit integers.
-typedef struct dem2d_slice_u32 {
-  // First element, or NULL when `len` is 0.
-  const uint32_t *data;
-  // Number of integers.
-  size_t len;
-} dem2d_slice_u32;
-
-// A read-only array of `len` signed 32-bit integers.
-typedef struct dem2d_slice_i32 {
-  // First element, or NULL when `len` is 0.
-  const int32_t *data;
-  // Number of integers.
-  size_t len;
-} dem2d_slice_i32;
-
-// A half pair list (each pair once): `np = pairs.len / 2`.
-typedef struct dem2d_pair_list {
-  // Particle indices `i0, j0, i1, j1, ...` (`2 np`, each `< n`).
-  struct dem2d_slice_u32 pairs;
-  // Image shifts `n0x, n0y, n1x, n1y, ...` (`2 np`), or empty when every
-  // shift is zero (an open domain, or ghost particles as in LAMMPS).
-  struct dem2d_slice_i32 shifts;
-} dem2d_pair_list;
 
 // A writable array lent by the caller: `len` doubles at `data`.
 typedef struct dem2d_slice_mut_f64 {
@@ -555,6 +576,34 @@ const char *dem2d_status_str(int32_t status);
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_compute_forces(struct dem2d_scene *scene, struct dem2d_step_stats *stats);
+
+// The contact-normal fabric of the contacts `pairs` between the particles
+// at `x`, into `*fabric`.
+//
+// Arrays: `x` (`2 n`, length), `pairs` (index pairs `i, j < n` and image
+// shifts as in `dem2d_contact_forces`; shifts empty for all zero),
+// `pair_force` (`2 np` values `fn, ft` as `dem2d_contact_forces` writes
+// them, or empty): with forces, pairs whose two components are both zero
+// are not contacts and are skipped; without, every pair counts. `cell`
+// (4 values, row-major `h` with `det h > 0`) makes the domain periodic;
+// NULL is an open plane, where every shift must be zero.
+//
+// Errors (nothing written): NULL `pairs` or `fabric`; wrong lengths or no
+// pair that counts (`DEM2D_STATUS_LENGTH_MISMATCH`); indices out of range;
+// NaN or infinity; a degenerate cell; a shift in an open plane or a pair
+// of coincident centres (`DEM2D_STATUS_INVALID_ARGUMENT`); a particle in
+// contact with itself.
+//
+// Ownership: everything is borrowed for the call only. Thread-safe.
+//
+// Caller's obligations:
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_contact_fabric(struct dem2d_slice_f64 x,
+                                  const struct dem2d_pair_list *pairs,
+                                  struct dem2d_slice_f64 pair_force,
+                                  const double *cell,
+                                  struct dem2d_fabric *fabric);
 
 // Number of history values per contact the law stores, into `*len` (0
 // frictionless, 1 linear Coulomb): the history array of

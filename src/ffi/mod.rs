@@ -18,6 +18,7 @@
 mod boundary;
 mod constants;
 mod evaluate;
+mod fabric;
 mod kernels;
 mod scene;
 mod types;
@@ -26,6 +27,7 @@ mod walls;
 
 pub use constants::*;
 pub use evaluate::*;
+pub use fabric::*;
 pub use kernels::*;
 pub use scene::*;
 pub use types::*;
@@ -139,6 +141,7 @@ mod tests {
             include_str!("voidcell.rs"),
             include_str!("walls.rs"),
             include_str!("evaluate.rs"),
+            include_str!("fabric.rs"),
         ];
         let mut seen = 0;
         for src in files {
