@@ -10,7 +10,7 @@ CFLAGS   ?= -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror
 CXXFLAGS ?= -O2 -Wall -Wextra -Werror
 LDLIBS   := $(LIBDIR)/libdem2d.a -lpthread -ldl -lm
 EXAMPLES := build/two_disks build/periodic_assembly build/voidcell_file build/walled_box \
-            build/header_twice
+            build/scene_fabric build/header_twice
 
 all: $(EXAMPLES)
 
@@ -30,7 +30,7 @@ build/liggghts_voidcells: liggghts_voidcells.cpp $(LIBDIR)/libdem2d.a $(ROOT)/in
 
 run: all
 	./build/two_disks && ./build/periodic_assembly && ./build/voidcell_file data/hex_patch.txt \
-	  && ./build/walled_box && ./build/header_twice
+	  && ./build/walled_box && ./build/scene_fabric && ./build/header_twice
 
 liggghts: build/liggghts_voidcells
 	./build/liggghts_voidcells liggghts_monolayer.in 3 1000

@@ -632,3 +632,93 @@ fn parse_hex_float(s: &str) -> f64 {
         v
     }
 }
+
+/// The forces of a scene before its first step and the fabric of its
+/// contacts, through C (`dem2d_scene_compute_forces`,
+/// `dem2d_contact_fabric`): the same bits as the Rust scene's stress and
+/// `fabric::contact_fabric` of its contacts. The program itself checks
+/// that nothing moved, that the stress read zeros before, and its refusals.
+#[test]
+fn scene_fabric_in_c_matches_rust_bit_for_bit() {
+    let out = run(&compile("scene_fabric.c", false));
+    assert!(out.contains("bad input refused"), "{out}");
+    let words = |prefix: &str| -> Vec<String> {
+        out.lines()
+            .find(|l| l.split_whitespace().next() == Some(prefix))
+            .unwrap_or_else(|| panic!("no `{prefix}` line in\n{out}"))
+            .split_whitespace()
+            .skip(1)
+            .map(str::to_string)
+            .collect()
+    };
+    use dem2d::cell::Cell;
+    use dem2d::contact::LinearCoulomb;
+    use dem2d::geom::{Mat2, Vec2};
+    use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
+    const SIDE: usize = 6;
+    let mut p = StepParams::new(ContactModel::LinearCoulomb(LinearCoulomb {
+        kn: 1.0e6,
+        kt: 1.0e6,
+        mu: 0.5,
+        damping_ratio: 0.0,
+    }));
+    p.skin = 0.1;
+    let cell = Cell {
+        h: Mat2::new(SIDE as f64, 0.0, 0.0, SIDE as f64),
+        origin: Vec2::zeros(),
+        l: Mat2::zeros(),
+        periodic: true,
+    };
+    let mut sc = Scene::new(Capacities::for_particles(SIDE * SIDE), p, cell).unwrap();
+    for i in 0..SIDE {
+        for j in 0..SIDE {
+            // The C program's sin and cos are the C library's; libm's agree
+            // on these arguments (the positions are compared through the
+            // stress bits, which would differ otherwise).
+            let k = (i * SIDE + j) as f64;
+            let x = i as f64 + 0.5 + 0.02 * libm::sin(1.7 * k);
+            let y = j as f64 + 0.5 + 0.015 * libm::cos(2.3 * k);
+            sc.add_disk(&Disk::at_rest(
+                Vec2::new(x, y),
+                0.52 + 0.01 * libm::sin(k),
+                1.0,
+            ))
+            .unwrap();
+        }
+    }
+    sc.compute_forces().unwrap();
+    let s = sc.stress(false);
+    let c: Vec<u64> = words("stress")
+        .iter()
+        .map(|w| parse_hex_float(w).to_bits())
+        .collect();
+    let r: Vec<u64> = [s[(0, 0)], s[(0, 1)], s[(1, 0)], s[(1, 1)]]
+        .iter()
+        .map(|v| v.to_bits())
+        .collect();
+    assert_eq!(c, r, "stress");
+    let f = dem2d::fabric::contact_fabric(&sc.contacts()).unwrap();
+    let w = words("fabric");
+    assert_eq!(w[0].parse::<usize>().unwrap(), f.contacts);
+    let c: Vec<u64> = w[1..]
+        .iter()
+        .map(|w| parse_hex_float(w).to_bits())
+        .collect();
+    let (m, d) = (f.moment, f.anisotropy.tensor);
+    let r: Vec<u64> = [
+        m[(0, 0)],
+        m[(0, 1)],
+        m[(1, 0)],
+        m[(1, 1)],
+        d[(0, 0)],
+        d[(0, 1)],
+        d[(1, 0)],
+        d[(1, 1)],
+        f.anisotropy.magnitude,
+        f.anisotropy.direction,
+    ]
+    .iter()
+    .map(|v| v.to_bits())
+    .collect();
+    assert_eq!(c, r, "fabric");
+}
