@@ -3,7 +3,9 @@
 //! and `dem2d.pc`. The test installs into a fresh prefix under `target/`,
 //! builds examples-c/two_disks.c with nothing but
 //! `pkg-config --cflags --libs dem2d` (and `-lm` for the example's own
-//! `sqrt`), runs it against the installed shared library, and uninstalls.
+//! `sqrt`), runs it against the installed shared library, does the same
+//! from a CMake project with `pkg_check_modules` (when cmake is
+//! installed), and uninstalls.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -129,6 +131,45 @@ fn installed_library_builds_and_runs_a_c_program_with_pkg_config_alone() {
         ldd.contains(&format!("{soname} => {}", lib.join(&soname).display())),
         "{ldd}"
     );
+
+    // A CMake project finds it the same way (`pkg_check_modules`), when
+    // cmake is installed.
+    if Command::new("cmake").arg("--version").output().is_ok() {
+        let src = base.join("cmake");
+        std::fs::create_dir_all(&src).unwrap();
+        std::fs::write(
+            src.join("CMakeLists.txt"),
+            format!(
+                "cmake_minimum_required(VERSION 3.13)\n\
+                 project(uses_dem2d C)\n\
+                 find_package(PkgConfig REQUIRED)\n\
+                 pkg_check_modules(DEM2D REQUIRED IMPORTED_TARGET dem2d>={})\n\
+                 add_executable(two_disks {})\n\
+                 target_link_libraries(two_disks PkgConfig::DEM2D m)\n",
+                env!("CARGO_PKG_VERSION"),
+                root().join("examples-c/two_disks.c").display()
+            ),
+        )
+        .unwrap();
+        let build = src.join("build");
+        output(
+            Command::new("cmake")
+                .env("PKG_CONFIG_PATH", prefix.join("lib/pkgconfig"))
+                .arg("-S")
+                .arg(&src)
+                .arg("-B")
+                .arg(&build),
+        );
+        output(Command::new("cmake").arg("--build").arg(&build));
+        let out = output(
+            Command::new(build.join("two_disks"))
+                .env("LD_LIBRARY_PATH", &lib)
+                .current_dir(root().join("examples-c")),
+        );
+        assert!(out.contains("positions"), "{out}");
+    } else {
+        eprintln!("cmake not found: the CMake check is skipped");
+    }
 
     make(&prefix, "uninstall");
     for f in [
