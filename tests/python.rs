@@ -247,3 +247,20 @@ fn python_package_matches_rust_bit_for_bit() {
         "no test may skip with the reference:\n{text}"
     );
 }
+
+/// The package's version (pyproject.toml, `dem2d.__version__`) and the C
+/// API version its declarations describe are the crate's.
+#[test]
+fn python_package_version_is_the_crate_version() {
+    let v = env!("CARGO_PKG_VERSION");
+    let read = |p: &str| std::fs::read_to_string(root().join("python").join(p)).unwrap();
+    assert!(read("pyproject.toml").contains(&format!("\nversion = \"{v}\"\n")));
+    assert!(read("dem2d/__init__.py").contains(&format!("\n__version__ = \"{v}\"\n")));
+    let required = format!(
+        "\nREQUIRED = ({}, {}, {})\n",
+        env!("CARGO_PKG_VERSION_MAJOR"),
+        env!("CARGO_PKG_VERSION_MINOR"),
+        env!("CARGO_PKG_VERSION_PATCH")
+    );
+    assert!(read("dem2d/_lib.py").contains(&required), "{required}");
+}
