@@ -151,3 +151,23 @@ def test_errors_raise_with_the_status():
     assert e.value.status == 5  # DEM2D_STATUS_NON_FINITE_INPUT
     with pytest.raises(TypeError):
         dem2d.voidcell_analyse(slip_angle=1.0, **read_hex_patch())
+
+
+def test_open_plane_analysis():
+    # The contacts of the patch that do not cross the cell, in the plane.
+    a = read_hex_patch()
+    inside = np.all(a["shifts"] == 0, axis=1)
+    vc = dem2d.voidcell_analyse(
+        a["positions"],
+        a["radii"],
+        a["pairs"][inside],
+        a["normal_forces"][inside],
+        motion=a["positions"] @ np.array([[0.0, 0.02], [0.0, 0.0]]).T,
+        cell_gradient=None,
+    )
+    s = vc.summary
+    assert s["cells"] > 0
+    assert s["nodes"] - s["edges"] + s["cells"] == 1
+    assert np.all(vc.area > 0)
+    # An affine motion gives every cell its gradient.
+    assert np.abs(vc.gradient - np.array([[0.0, 0.02], [0.0, 0.0]])).max() < 1e-14
