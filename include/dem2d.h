@@ -71,8 +71,8 @@
 // tangential force).
 #define DEM2D_LAW_LINEAR_COULOMB 1
 
-// Outcome of an operation. `Ok` (0) is success; every other value is an
-// error.
+// Outcome of an operation. 0 (`DEM2D_STATUS_OK`) is success; every other
+// value is an error.
 enum dem2d_status
 #ifdef __cplusplus
   : int32_t

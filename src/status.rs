@@ -4,8 +4,8 @@
 //! Numbers are never reused: a retired code stays here as a comment. The
 //! Rust API never returns `Err(Status::Ok)`.
 
-/// Outcome of an operation. `Ok` (0) is success; every other value is an
-/// error.
+/// Outcome of an operation. 0 (`DEM2D_STATUS_OK`) is success; every other
+/// value is an error.
 #[repr(i32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Status {

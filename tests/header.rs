@@ -216,7 +216,10 @@ fn header_has_no_rust_isms() {
     let h = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/dem2d.h"))
         .unwrap();
     let body = &h[h.find("*/").unwrap()..];
-    for bad in ["[`", "# Safety", "Rust", "::", "Option<", "&mut", "Result<"] {
+    for bad in [
+        "[`", "# Safety", "Rust", "::", "Option<", "&mut", "Result<", "`Ok`", "`Err", "Vec2",
+        "Mat2", "usize",
+    ] {
         assert!(!body.contains(bad), "header contains `{bad}`");
     }
 }
