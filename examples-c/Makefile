@@ -1,6 +1,6 @@
 # Builds the C examples against the static library.
-#   make            build the library (profile capi: release, panic = abort)
-#                   and the examples
+#   make            build the library (the top-level Makefile's `make lib`:
+#                   profile capi, release with panic = abort) and the examples
 #   make run        build and run them
 #   make liggghts   build and run the LIGGGHTS wrapper (needs liggghts,
 #                   libliggghts-dev and mpi-default-dev)
@@ -10,12 +10,12 @@ CFLAGS   ?= -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror
 CXXFLAGS ?= -O2 -Wall -Wextra -Werror
 LDLIBS   := $(LIBDIR)/libdem2d.a -lpthread -ldl -lm
 EXAMPLES := build/two_disks build/periodic_assembly build/voidcell_file build/walled_box \
-            build/header_twice
+            build/scene_fabric build/header_twice
 
 all: $(EXAMPLES)
 
 $(LIBDIR)/libdem2d.a: $(wildcard $(ROOT)/src/*.rs $(ROOT)/src/*/*.rs)
-	cd $(ROOT) && cargo rustc --profile capi --lib --features capi --crate-type staticlib
+	$(MAKE) -C $(ROOT) lib
 
 build/%: %.c check.h $(LIBDIR)/libdem2d.a $(ROOT)/include/dem2d.h
 	mkdir -p build && $(CC) $(CFLAGS) -I$(ROOT)/include $< -o $@ $(LDLIBS)
@@ -30,7 +30,7 @@ build/liggghts_voidcells: liggghts_voidcells.cpp $(LIBDIR)/libdem2d.a $(ROOT)/in
 
 run: all
 	./build/two_disks && ./build/periodic_assembly && ./build/voidcell_file data/hex_patch.txt \
-	  && ./build/walled_box && ./build/header_twice
+	  && ./build/walled_box && ./build/scene_fabric && ./build/header_twice
 
 liggghts: build/liggghts_voidcells
 	./build/liggghts_voidcells liggghts_monolayer.in 3 1000

@@ -18,10 +18,49 @@
 #define DEM2D_VERSION_MAJOR 0
 
 // Minor version of the library, as in `Cargo.toml`.
-#define DEM2D_VERSION_MINOR 2
+#define DEM2D_VERSION_MINOR 3
 
 // Patch version of the library, as in `Cargo.toml`.
 #define DEM2D_VERSION_PATCH 0
+
+// The version as one number, `major * 10000 + minor * 100 + patch`, for
+// preprocessor checks: `#if DEM2D_VERSION_NUMBER >= 300` (0.3.0 or later).
+#define DEM2D_VERSION_NUMBER (((DEM2D_VERSION_MAJOR * 10000) + (DEM2D_VERSION_MINOR * 100)) + DEM2D_VERSION_PATCH)
+
+// `integrator`: velocity Verlet (kick-drift-kick), second order,
+// symplectic (LAMMPS `nve/sphere`); the default.
+#define DEM2D_INTEGRATOR_VELOCITY_VERLET 0
+
+// `integrator`: symplectic Euler, the central-difference / leapfrog
+// scheme of PFC and YADE (velocities at half steps).
+#define DEM2D_INTEGRATOR_SYMPLECTIC_EULER 1
+
+// `integrator`: forward (explicit) Euler, first order and unstable for
+// any undamped oscillation; the known-bad reference.
+#define DEM2D_INTEGRATOR_FORWARD_EULER 2
+
+// `periodic`: an open domain (the cell is only the box used for binning).
+#define DEM2D_CELL_OPEN 0
+
+// `periodic`: a periodic cell whose columns are the cell vectors.
+#define DEM2D_CELL_PERIODIC 1
+
+// `dem2d_voidcell_options.contact_point`: the contact point splits the
+// branch vector in proportion to the radii, at `r_i / (r_i + r_j)` of it
+// from `x_i` (the default).
+#define DEM2D_CONTACT_POINT_RADIUS_SPLIT 0
+
+// `dem2d_voidcell_options.contact_point`: the contact point is the branch
+// midpoint.
+#define DEM2D_CONTACT_POINT_MIDPOINT 1
+
+// `dem2d_voidcell_options.slip_sense`: `beta+`, slip direction
+// `(cos b, sin b)` (the default).
+#define DEM2D_SLIP_PLUS 1
+
+// `dem2d_voidcell_options.slip_sense`: `beta-`, the mirror image, slip
+// direction `(cos b, -sin b)`.
+#define DEM2D_SLIP_MINUS (0 - 1)
 
 // `dem2d_contact_law.kind`: linear normal spring-dashpot, no friction, no
 // history (`kt` and `mu` ignored).
@@ -32,8 +71,8 @@
 // tangential force).
 #define DEM2D_LAW_LINEAR_COULOMB 1
 
-// Outcome of an operation. `Ok` (0) is success; every other value is an
-// error. The Rust API never returns `Err(Status::Ok)`.
+// Outcome of an operation. 0 (`DEM2D_STATUS_OK`) is success; every other
+// value is an error.
 enum dem2d_status
 #ifdef __cplusplus
   : int32_t
@@ -109,6 +148,84 @@ typedef int32_t dem2d_status;
 // `dem2d_scene_free`.
 typedef struct dem2d_scene dem2d_scene;
 
+// What one step measured.
+typedef struct dem2d_step_stats {
+  // Touching disk-disk contacts.
+  size_t contacts;
+  // Touching disk-wall contacts.
+  size_t wall_contacts;
+  // Mean contact force magnitude (force).
+  double mean_contact_force;
+  // Mean undamped resultant force per particle (force).
+  double mean_unbalanced_force;
+  // Their ratio, the equilibrium criterion.
+  double unbalanced_ratio;
+  // Translational kinetic energy (energy).
+  double kinetic_translational;
+  // Rotational kinetic energy (energy).
+  double kinetic_rotational;
+  // Largest overlap over the smaller radius.
+  double max_overlap_ratio;
+  // 1 when the pair list was rebuilt.
+  int32_t rebuilt;
+} dem2d_step_stats;
+
+// A read-only array lent by the caller: `len` doubles at `data`.
+// `{NULL, 0}` is the empty array; `{NULL, n > 0}` is refused with
+// `DEM2D_STATUS_NULL_POINTER`.
+typedef struct dem2d_slice_f64 {
+  // First element (8-byte aligned), or NULL when `len` is 0.
+  const double *data;
+  // Number of doubles.
+  size_t len;
+} dem2d_slice_f64;
+
+// A read-only array of `len` unsigned 32-bit integers.
+typedef struct dem2d_slice_u32 {
+  // First element, or NULL when `len` is 0.
+  const uint32_t *data;
+  // Number of integers.
+  size_t len;
+} dem2d_slice_u32;
+
+// A read-only array of `len` signed 32-bit integers.
+typedef struct dem2d_slice_i32 {
+  // First element, or NULL when `len` is 0.
+  const int32_t *data;
+  // Number of integers.
+  size_t len;
+} dem2d_slice_i32;
+
+// A half pair list (each pair once): `np = pairs.len / 2`.
+typedef struct dem2d_pair_list {
+  // Particle indices `i0, j0, i1, j1, ...` (`2 np`, each `< n`).
+  struct dem2d_slice_u32 pairs;
+  // Image shifts `n0x, n0y, n1x, n1y, ...` (`2 np`), or empty when every
+  // shift is zero (an open domain, or ghost particles as in LAMMPS).
+  struct dem2d_slice_i32 shifts;
+} dem2d_pair_list;
+
+// The contact-normal fabric of a set of contacts (Li et al., eqs. 3-5;
+// Kanatani 1984), with unit normals `n_c = b_c / |b_c|` along the branch
+// vectors `b_c = x_j + h n - x_i`.
+typedef struct dem2d_fabric {
+  // Contacts counted, `N_c` (each pair once).
+  size_t contacts;
+  // Moment tensor (fabric tensor of the first kind)
+  // `N = (1 / N_c) sum n n`, row-major: symmetric, trace 1
+  // (dimensionless).
+  double moment[4];
+  // Fabric tensor of the third kind `D = 4 (N - I / 2)`, row-major:
+  // symmetric, traceless; the second kind is `F = I + D`.
+  double anisotropy[4];
+  // Magnitude `d >= 0` of `D`, its major eigenvalue (the
+  // Rothenburg-Bathurst `a`).
+  double magnitude;
+  // Major principal direction of `D` (radians counter-clockwise from the
+  // x axis, in `(-pi/2, pi/2]`; 0 when `d = 0`).
+  double direction;
+} dem2d_fabric;
+
 // A contact law and its parameters.
 typedef struct dem2d_contact_law {
   // `DEM2D_LAW_FRICTIONLESS` or `DEM2D_LAW_LINEAR_COULOMB`.
@@ -143,16 +260,6 @@ typedef struct dem2d_frame {
   double max_overlap_fraction;
 } dem2d_frame;
 
-// A read-only array lent by the caller: `len` doubles at `data`.
-// `{NULL, 0}` is the empty array; `{NULL, n > 0}` is refused with
-// `DEM2D_STATUS_NULL_POINTER`.
-typedef struct dem2d_slice_f64 {
-  // First element (8-byte aligned), or NULL when `len` is 0.
-  const double *data;
-  // Number of doubles.
-  size_t len;
-} dem2d_slice_f64;
-
 // The particles a contact-force evaluation reads; `n = radius.len`.
 typedef struct dem2d_bodies {
   // Positions `x0, y0, x1, y1, ...` (`2 n`, length).
@@ -167,31 +274,6 @@ typedef struct dem2d_bodies {
   // Inverse masses (`n`, 1 / mass, > 0).
   struct dem2d_slice_f64 inv_mass;
 } dem2d_bodies;
-
-// A read-only array of `len` unsigned 32-bit integers.
-typedef struct dem2d_slice_u32 {
-  // First element, or NULL when `len` is 0.
-  const uint32_t *data;
-  // Number of integers.
-  size_t len;
-} dem2d_slice_u32;
-
-// A read-only array of `len` signed 32-bit integers.
-typedef struct dem2d_slice_i32 {
-  // First element, or NULL when `len` is 0.
-  const int32_t *data;
-  // Number of integers.
-  size_t len;
-} dem2d_slice_i32;
-
-// A half pair list (each pair once): `np = pairs.len / 2`.
-typedef struct dem2d_pair_list {
-  // Particle indices `i0, j0, i1, j1, ...` (`2 np`, each `< n`).
-  struct dem2d_slice_u32 pairs;
-  // Image shifts `n0x, n0y, n1x, n1y, ...` (`2 np`), or empty when every
-  // shift is zero (an open domain, or ghost particles as in LAMMPS).
-  struct dem2d_slice_i32 shifts;
-} dem2d_pair_list;
 
 // A writable array lent by the caller: `len` doubles at `data`.
 typedef struct dem2d_slice_mut_f64 {
@@ -213,7 +295,8 @@ typedef struct dem2d_force_stats {
 
 // Parameters of the stateless integration kernels.
 typedef struct dem2d_integrate_params {
-  // 0 velocity Verlet, 1 symplectic Euler, 2 forward Euler.
+  // `DEM2D_INTEGRATOR_VELOCITY_VERLET` (0), `_SYMPLECTIC_EULER` (1) or
+  // `_FORWARD_EULER` (2).
   int32_t integrator;
   // Time step (time, > 0).
   double dt;
@@ -243,7 +326,8 @@ typedef struct dem2d_scene_config {
   double cell[4];
   // Lower-left corner of the cell (length).
   double origin[2];
-  // 1 for a periodic cell, 0 for an open box.
+  // `DEM2D_CELL_PERIODIC` (1) for a periodic cell, `DEM2D_CELL_OPEN` (0)
+  // for an open box.
   int32_t periodic;
   // Normal stiffness (force / length, > 0).
   double kn;
@@ -254,7 +338,8 @@ typedef struct dem2d_scene_config {
   double mu;
   // Normal damping ratio in `[0, 1)`.
   double damping_ratio;
-  // 0 velocity Verlet, 1 symplectic Euler, 2 forward Euler.
+  // `DEM2D_INTEGRATOR_VELOCITY_VERLET` (0), `_SYMPLECTIC_EULER` (1) or
+  // `_FORWARD_EULER` (2).
   int32_t integrator;
   // Local (PFC) damping coefficient in `[0, 1)`.
   double local_damping;
@@ -268,34 +353,13 @@ typedef struct dem2d_scene_config {
   double thickness;
 } dem2d_scene_config;
 
-// What one step measured (see the Rust `StepStats`).
-typedef struct dem2d_step_stats {
-  // Touching disk-disk contacts.
-  size_t contacts;
-  // Touching disk-wall contacts.
-  size_t wall_contacts;
-  // Mean contact force magnitude (force).
-  double mean_contact_force;
-  // Mean undamped resultant force per particle (force).
-  double mean_unbalanced_force;
-  // Their ratio, the equilibrium criterion.
-  double unbalanced_ratio;
-  // Translational kinetic energy (energy).
-  double kinetic_translational;
-  // Rotational kinetic energy (energy).
-  double kinetic_rotational;
-  // Largest overlap over the smaller radius.
-  double max_overlap_ratio;
-  // 1 when the pair list was rebuilt.
-  int32_t rebuilt;
-} dem2d_step_stats;
-
 // Analysis settings; fill with `dem2d_voidcell_options_default`.
 typedef struct dem2d_voidcell_options {
   // A contact bears load when its normal force exceeds this (default 0).
   double force_threshold;
-  // 0: contact points split the branch in proportion to the radii
-  // (default); 1: at the branch midpoint.
+  // `DEM2D_CONTACT_POINT_RADIUS_SPLIT` (0): contact points split the
+  // branch in proportion to the radii (default);
+  // `DEM2D_CONTACT_POINT_MIDPOINT` (1): at the branch midpoint.
   int32_t contact_point;
   // 1 to include the particle spins in the contact-point form of the
   // gradient (default 0).
@@ -313,7 +377,8 @@ typedef struct dem2d_voidcell_options {
   double d50;
   // Slip angle `beta` of the slip filter (radians, default 0).
   double slip_beta;
-  // Slip sense: +1 (`beta+`, default) or -1 (`beta-`).
+  // Slip sense: `DEM2D_SLIP_PLUS` (+1, `beta+`, default) or
+  // `DEM2D_SLIP_MINUS` (-1, `beta-`).
   int32_t slip_sense;
 } dem2d_voidcell_options;
 
@@ -334,7 +399,8 @@ typedef struct dem2d_voidcell_input {
   // Normal force of each contact (`nc`, compression positive): a contact
   // bears load when its force exceeds the threshold.
   struct dem2d_slice_f64 normal_forces;
-  // 1 for a periodic cell `h`, 0 for an open plane (shifts must be 0).
+  // `DEM2D_CELL_PERIODIC` (1) for a periodic cell `h`, `DEM2D_CELL_OPEN`
+  // (0) for an open plane (shifts must be 0).
   int32_t periodic;
   // Cell matrix, row-major `{h11, h12, h21, h22}`, columns the cell
   // vectors, `det h > 0` (periodic only; ignored otherwise).
@@ -458,10 +524,6 @@ typedef struct dem2d_wall {
   double length;
 } dem2d_wall;
 
-// The usual [`Compaction::taper`]: a void-ratio target is approached
-// with a decreasing rate over its last 0.05 of void ratio.
-#define Compaction_TAPER 0.05
-
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -472,7 +534,7 @@ extern "C" {
 // be NULL (`DEM2D_STATUS_NULL_POINTER`; nothing is written then).
 // Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for writes of a `uint32_t` for the
 // duration of the call.
 dem2d_status dem2d_version(uint32_t *major, uint32_t *minor, uint32_t *patch);
@@ -482,6 +544,67 @@ dem2d_status dem2d_version(uint32_t *major, uint32_t *minor, uint32_t *patch);
 // forever: do not free it. Thread-safe.
 const char *dem2d_status_str(int32_t status);
 
+// Evaluates the contact and wall forces of the scene's current state
+// without advancing it (a step of zero length), so that the force, stress
+// and contact getters (`dem2d_scene_stress`, `dem2d_scene_stress_in_area`,
+// `dem2d_scene_wall_stress`, `dem2d_scene_get_contacts`,
+// `dem2d_scene_get_wall_forces`) describe the state as it is. Before the
+// first step, or after a change of disks, motion, walls or parameters,
+// they read the forces last evaluated (none at all before the first step:
+// zeros).
+//
+// Nothing moves: positions, velocities, spins, the cell, the time and the
+// step count are unchanged, and tangential springs are not incremented
+// (a contact that is already touching keeps its spring; a new one starts
+// at zero, as in a step). The pair list may be rebuilt. The next
+// `dem2d_scene_step` or `dem2d_scene_run` uses these forces instead of
+// evaluating them again, so calling this first changes no bit of what
+// the step computes. `stats` (may be NULL) receives what the evaluation
+// measured (the contact counts, mean forces and overlap; the kinetic
+// energies of the current velocities). On error (`DEM2D_STATUS_OVERLAP_TOO_LARGE`,
+// `DEM2D_STATUS_NON_FINITE_STATE`, `DEM2D_STATUS_CAPACITY_EXCEEDED`, ...)
+// nothing is written and the scene is as before the call.
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene gives
+// `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
+// scene; distinct scenes may be used from distinct threads.
+//
+// Caller's obligations:
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_compute_forces(struct dem2d_scene *scene, struct dem2d_step_stats *stats);
+
+// The contact-normal fabric of the contacts `pairs` between the particles
+// at `x`, into `*fabric`.
+//
+// Arrays: `x` (`2 n`, length), `pairs` (index pairs `i, j < n` and image
+// shifts as in `dem2d_contact_forces`; shifts empty for all zero),
+// `pair_force` (`2 np` values `fn, ft` as `dem2d_contact_forces` writes
+// them, or empty): with forces, pairs whose two components are both zero
+// are not contacts and are skipped; without, every pair counts. `cell`
+// (4 values, row-major `h` with `det h > 0`) makes the domain periodic;
+// NULL is an open plane, where every shift must be zero.
+//
+// Errors (nothing written): NULL `pairs` or `fabric`; wrong lengths or no
+// pair that counts (`DEM2D_STATUS_LENGTH_MISMATCH`); indices out of range;
+// NaN or infinity; a degenerate cell; a shift in an open plane or a pair
+// of coincident centres (`DEM2D_STATUS_INVALID_ARGUMENT`); a particle in
+// contact with itself.
+//
+// Ownership: everything is borrowed for the call only. Thread-safe.
+//
+// Caller's obligations:
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call.
+dem2d_status dem2d_contact_fabric(struct dem2d_slice_f64 x,
+                                  const struct dem2d_pair_list *pairs,
+                                  struct dem2d_slice_f64 pair_force,
+                                  const double *cell,
+                                  struct dem2d_fabric *fabric);
+
 // Number of history values per contact the law stores, into `*len` (0
 // frictionless, 1 linear Coulomb): the history array of
 // `dem2d_contact_forces` holds `len` values per pair.
@@ -490,7 +613,7 @@ const char *dem2d_status_str(int32_t status);
 // `DEM2D_STATUS_NULL_POINTER`. Invalid parameters give their codes.
 // Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_contact_law_history_len(const struct dem2d_contact_law *law, size_t *len);
@@ -529,7 +652,7 @@ dem2d_status dem2d_contact_law_history_len(const struct dem2d_contact_law *law, 
 // Thread-safe (no global state) as long as two calls do not write the
 // same arrays.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_contact_forces(const struct dem2d_contact_law *law,
@@ -566,7 +689,7 @@ dem2d_status dem2d_contact_forces(const struct dem2d_contact_law *law,
 // Ownership: everything is borrowed for the call only. Thread-safe as long
 // as two calls do not write the same arrays.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_integrate_drift(const struct dem2d_integrate_params *params,
@@ -596,7 +719,7 @@ dem2d_status dem2d_integrate_drift(const struct dem2d_integrate_params *params,
 // Ownership: everything is borrowed for the call only. Thread-safe as long
 // as two calls do not write the same arrays.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_integrate_kick(const struct dem2d_integrate_params *params,
@@ -618,7 +741,7 @@ dem2d_status dem2d_integrate_kick(const struct dem2d_integrate_params *params,
 //
 // Ownership: everything is borrowed for the call only. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_critical_time_step(const struct dem2d_contact_law *law,
@@ -646,7 +769,7 @@ dem2d_status dem2d_critical_time_step(const struct dem2d_contact_law *law,
 //
 // Ownership: everything is borrowed for the call only. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_contact_stress(struct dem2d_slice_f64 x,
@@ -665,7 +788,7 @@ dem2d_status dem2d_contact_stress(struct dem2d_slice_f64 x,
 // Ownership: `config` is borrowed for the call. NULL gives
 // `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -679,7 +802,7 @@ dem2d_status dem2d_scene_config_default(struct dem2d_scene_config *config);
 // `DEM2D_STATUS_NULL_POINTER`; invalid fields their own codes.
 // Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -693,7 +816,7 @@ dem2d_status dem2d_scene_new(const struct dem2d_scene_config *config, struct dem
 // `DEM2D_STATUS_INVALID_HANDLE`; a second release likewise).
 // Not thread-safe on one scene.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -706,7 +829,7 @@ dem2d_status dem2d_scene_free(struct dem2d_scene *scene);
 // own code), sizes that overflow (`DEM2D_STATUS_CAPACITY_EXCEEDED`).
 // Ownership: both pointers are borrowed for the call. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_scene_size_bytes(const struct dem2d_scene_config *config, size_t *bytes);
@@ -723,7 +846,7 @@ dem2d_status dem2d_scene_size_bytes(const struct dem2d_scene_config *config, siz
 // is written (neither `*scene` nor the buffer). NULL pointers give
 // `DEM2D_STATUS_NULL_POINTER`. Thread-safe (for distinct buffers).
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes: `buffer` for `len` bytes for the life of the
 // scene.
@@ -749,7 +872,7 @@ dem2d_status dem2d_scene_init_in(const struct dem2d_scene_config *config,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -769,7 +892,7 @@ dem2d_status dem2d_scene_add_disk(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -785,7 +908,7 @@ dem2d_status dem2d_scene_len(struct dem2d_scene *scene, size_t *len);
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -797,7 +920,7 @@ dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
 
 // Advances the scene by `dt`; `stats` (may be NULL) receives what the step
 // measured. On error nothing is written and the scene is as before the
-// step (see the Rust `Scene::step`). Not thread-safe on one scene.
+// step. Not thread-safe on one scene.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -806,7 +929,7 @@ dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -814,7 +937,7 @@ dem2d_status dem2d_scene_step(struct dem2d_scene *scene, double dt, struct dem2d
 
 // Advances the scene by up to `steps` steps of `dt` in one call, each a
 // transaction as in `dem2d_scene_step`, and stops at the first step that
-// fails (see the Rust `Scene::run`). Only the last step computes the
+// fails. Only the last step computes the
 // statistics that cost a pass of their own (kinetic energies, unbalanced
 // and mean contact force); the state is bit for bit that of the same
 // steps taken one by one. `done` (may be NULL) receives the number of
@@ -830,7 +953,7 @@ dem2d_status dem2d_scene_step(struct dem2d_scene *scene, double dt, struct dem2d
 // `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
 // scene; distinct scenes may be used from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -850,7 +973,7 @@ dem2d_status dem2d_scene_run(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -867,7 +990,7 @@ dem2d_status dem2d_scene_critical_time_step(struct dem2d_scene *scene, double *d
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -883,14 +1006,17 @@ dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, si
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, size_t len);
 
 // The average contact stress (tension positive), row-major into
-// `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+// `sigma[4]`; with `kinetic != 0` the kinetic term is included. It is the
+// stress of the forces last evaluated: before the first step, or after
+// disks were added or moved, call `dem2d_scene_compute_forces` first
+// (otherwise it reads zeros, or the forces of the last step).
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -899,7 +1025,7 @@ dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, si
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -919,7 +1045,7 @@ dem2d_status dem2d_scene_stress(struct dem2d_scene *scene, int32_t kinetic, doub
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -940,7 +1066,7 @@ dem2d_status dem2d_scene_set_contact_law(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -957,7 +1083,7 @@ dem2d_status dem2d_scene_set_velocity_gradient(struct dem2d_scene *scene, const 
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -975,7 +1101,7 @@ dem2d_status dem2d_scene_get_cell(struct dem2d_scene *scene, double *h);
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1001,7 +1127,7 @@ dem2d_status dem2d_scene_get_spins(struct dem2d_scene *scene, double *omega, siz
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1019,7 +1145,7 @@ dem2d_status dem2d_scene_get_contacts(struct dem2d_scene *scene,
 // Ownership: `options` is borrowed for the call; NULL gives
 // `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // A non-NULL pointer must be valid for writes for the call.
 dem2d_status dem2d_voidcell_options_default(struct dem2d_voidcell_options *options);
 
@@ -1031,7 +1157,7 @@ dem2d_status dem2d_voidcell_options_default(struct dem2d_voidcell_options *optio
 // (`DEM2D_STATUS_CAPACITY_EXCEEDED`). Ownership: `bytes` is borrowed for
 // the call. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // A non-NULL pointer must be valid for writes for the call.
 dem2d_status dem2d_voidcell_workspace_size(size_t n_particles, size_t n_contacts, size_t *bytes);
 
@@ -1040,11 +1166,11 @@ dem2d_status dem2d_voidcell_workspace_size(size_t n_particles, size_t n_contacts
 // always large enough. Ownership: `cells` is borrowed for the call; NULL
 // gives `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 //
-// # Safety
+// Caller's obligations:
 // A non-NULL pointer must be valid for writes for the call.
 dem2d_status dem2d_voidcell_max_cells(size_t n_contacts, size_t *cells);
 
-// Runs the void-cell analysis (see the Rust `voidcell::analyse`): the
+// Runs the void-cell analysis: the
 // load-bearing particle graph, its cells, their geometry and kinematics,
 // the assembly means and the structures; copies the per-cell tables the
 // caller asks for into `cells` and the scalars into `*summary`.
@@ -1075,7 +1201,7 @@ dem2d_status dem2d_voidcell_max_cells(size_t n_contacts, size_t *cells);
 // allocates and frees the workspace and the tables. Thread-safe as long as
 // concurrent calls use distinct workspaces and tables.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call.
 dem2d_status dem2d_voidcell_analyse(const struct dem2d_voidcell_input *assembly,
@@ -1105,7 +1231,7 @@ dem2d_status dem2d_voidcell_analyse(const struct dem2d_voidcell_input *assembly,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1136,7 +1262,7 @@ dem2d_status dem2d_scene_add_line_wall(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1161,7 +1287,7 @@ dem2d_status dem2d_scene_add_segment_wall(struct dem2d_scene *scene,
 // changes. Not thread-safe on one scene; distinct scenes may be used from
 // distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // A scene pointer must come from `dem2d_scene_new` or
 // `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_set_wall_velocity(struct dem2d_scene *scene,
@@ -1189,7 +1315,7 @@ dem2d_status dem2d_scene_set_wall_velocity(struct dem2d_scene *scene,
 // changes. Not thread-safe on one scene; distinct scenes may be used from
 // distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // A scene pointer must come from `dem2d_scene_new` or
 // `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_set_wall_end_velocities(struct dem2d_scene *scene,
@@ -1208,7 +1334,7 @@ dem2d_status dem2d_scene_set_wall_end_velocities(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1226,7 +1352,7 @@ dem2d_status dem2d_scene_wall_count(struct dem2d_scene *scene, size_t *n_walls);
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1245,7 +1371,7 @@ dem2d_status dem2d_scene_get_walls(struct dem2d_scene *scene, struct dem2d_wall 
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1273,7 +1399,7 @@ dem2d_status dem2d_scene_get_wall_forces(struct dem2d_scene *scene, double *f, s
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1306,7 +1432,7 @@ dem2d_status dem2d_scene_get_wall_contacts(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1334,7 +1460,7 @@ dem2d_status dem2d_scene_wall_stress(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.

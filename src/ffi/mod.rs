@@ -10,14 +10,24 @@
 //! stateless functions are safe to call concurrently (there is no global
 //! state).
 #![allow(non_camel_case_types)]
+// The header is the documentation a C reader sees: each function states its
+// pointer contract under "Caller's obligations:" rather than a Rust
+// `# Safety` heading.
+#![allow(clippy::missing_safety_doc)]
 
 mod boundary;
+mod constants;
+mod evaluate;
+mod fabric;
 mod kernels;
 mod scene;
 mod types;
 mod voidcell;
 mod walls;
 
+pub use constants::*;
+pub use evaluate::*;
+pub use fabric::*;
 pub use kernels::*;
 pub use scene::*;
 pub use types::*;
@@ -29,9 +39,13 @@ use crate::status::Status;
 /// Major version of the library, as in `Cargo.toml`.
 pub const DEM2D_VERSION_MAJOR: u32 = 0;
 /// Minor version of the library, as in `Cargo.toml`.
-pub const DEM2D_VERSION_MINOR: u32 = 2;
+pub const DEM2D_VERSION_MINOR: u32 = 3;
 /// Patch version of the library, as in `Cargo.toml`.
 pub const DEM2D_VERSION_PATCH: u32 = 0;
+/// The version as one number, `major * 10000 + minor * 100 + patch`, for
+/// preprocessor checks: `#if DEM2D_VERSION_NUMBER >= 300` (0.3.0 or later).
+pub const DEM2D_VERSION_NUMBER: u32 =
+    DEM2D_VERSION_MAJOR * 10000 + DEM2D_VERSION_MINOR * 100 + DEM2D_VERSION_PATCH;
 
 /// Writes the library's version.
 ///
@@ -39,7 +53,7 @@ pub const DEM2D_VERSION_PATCH: u32 = 0;
 /// be NULL (`DEM2D_STATUS_NULL_POINTER`; nothing is written then).
 /// Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for writes of a `uint32_t` for the
 /// duration of the call.
 #[no_mangle]
@@ -126,6 +140,8 @@ mod tests {
             include_str!("kernels.rs"),
             include_str!("voidcell.rs"),
             include_str!("walls.rs"),
+            include_str!("evaluate.rs"),
+            include_str!("fabric.rs"),
         ];
         let mut seen = 0;
         for src in files {
@@ -155,6 +171,12 @@ mod tests {
                 DEM2D_VERSION_PATCH
             ),
             crate::VERSION
+        );
+        let (a, b, c) = crate::VERSION;
+        assert_eq!(DEM2D_VERSION_NUMBER, a * 10000 + b * 100 + c);
+        assert!(
+            b < 100 && c < 100,
+            "the version number needs two digits each"
         );
     }
 }

@@ -23,7 +23,8 @@ pub struct dem2d_scene_config {
     pub cell: [f64; 4],
     /// Lower-left corner of the cell (length).
     pub origin: [f64; 2],
-    /// 1 for a periodic cell, 0 for an open box.
+    /// `DEM2D_CELL_PERIODIC` (1) for a periodic cell, `DEM2D_CELL_OPEN` (0)
+    /// for an open box.
     pub periodic: i32,
     /// Normal stiffness (force / length, > 0).
     pub kn: f64,
@@ -34,7 +35,8 @@ pub struct dem2d_scene_config {
     pub mu: f64,
     /// Normal damping ratio in `[0, 1)`.
     pub damping_ratio: f64,
-    /// 0 velocity Verlet, 1 symplectic Euler, 2 forward Euler.
+    /// `DEM2D_INTEGRATOR_VELOCITY_VERLET` (0), `_SYMPLECTIC_EULER` (1) or
+    /// `_FORWARD_EULER` (2).
     pub integrator: i32,
     /// Local (PFC) damping coefficient in `[0, 1)`.
     pub local_damping: f64,
@@ -48,7 +50,7 @@ pub struct dem2d_scene_config {
     pub thickness: f64,
 }
 
-/// What one step measured (see the Rust `StepStats`).
+/// What one step measured.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct dem2d_step_stats {
@@ -106,7 +108,7 @@ const _: () = assert!(core::mem::align_of::<dem2d_scene>() <= 8);
 const HANDLE_BYTES: usize = core::mem::size_of::<dem2d_scene>().div_ceil(8) * 8;
 
 impl dem2d_scene_config {
-    fn to_rust(self) -> Result<(Capacities, StepParams, Cell)> {
+    pub(super) fn to_rust(self) -> Result<(Capacities, StepParams, Cell)> {
         if self.max_particles == 0 {
             return Err(Status::InvalidArgument);
         }
@@ -160,7 +162,7 @@ impl dem2d_scene_config {
 /// Ownership: `config` is borrowed for the call. NULL gives
 /// `DEM2D_STATUS_NULL_POINTER`. Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -198,7 +200,7 @@ pub unsafe extern "C" fn dem2d_scene_config_default(config: *mut dem2d_scene_con
 /// `DEM2D_STATUS_NULL_POINTER`; invalid fields their own codes.
 /// Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -233,7 +235,7 @@ pub unsafe extern "C" fn dem2d_scene_new(
 /// `DEM2D_STATUS_INVALID_HANDLE`; a second release likewise).
 /// Not thread-safe on one scene.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -267,7 +269,7 @@ pub unsafe extern "C" fn dem2d_scene_free(scene: *mut dem2d_scene) -> Status {
 /// own code), sizes that overflow (`DEM2D_STATUS_CAPACITY_EXCEEDED`).
 /// Ownership: both pointers are borrowed for the call. Thread-safe.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call.
 #[no_mangle]
@@ -300,7 +302,7 @@ pub unsafe extern "C" fn dem2d_scene_size_bytes(
 /// is written (neither `*scene` nor the buffer). NULL pointers give
 /// `DEM2D_STATUS_NULL_POINTER`. Thread-safe (for distinct buffers).
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes: `buffer` for `len` bytes for the life of the
 /// scene.
@@ -353,7 +355,7 @@ pub unsafe extern "C" fn dem2d_scene_init_in(
 
 /// A live handle, or `InvalidHandle` / `NullPointer`.
 ///
-/// # Safety
+/// Caller's obligations:
 /// A non-null `s` must point to a handle from `dem2d_scene_new` or
 /// `dem2d_scene_init_in` (released or not), not used elsewhere meanwhile.
 pub(super) unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'static>> {
@@ -382,7 +384,7 @@ pub(super) unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'st
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -416,7 +418,7 @@ pub unsafe extern "C" fn dem2d_scene_add_disk(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -442,7 +444,7 @@ pub unsafe extern "C" fn dem2d_scene_len(scene: *mut dem2d_scene, len: *mut usiz
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -468,7 +470,7 @@ pub unsafe extern "C" fn dem2d_scene_set_motion(
 
 /// Advances the scene by `dt`; `stats` (may be NULL) receives what the step
 /// measured. On error nothing is written and the scene is as before the
-/// step (see the Rust `Scene::step`). Not thread-safe on one scene.
+/// step. Not thread-safe on one scene.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -477,7 +479,7 @@ pub unsafe extern "C" fn dem2d_scene_set_motion(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -501,7 +503,7 @@ pub unsafe extern "C" fn dem2d_scene_step(
 
 /// Advances the scene by up to `steps` steps of `dt` in one call, each a
 /// transaction as in `dem2d_scene_step`, and stops at the first step that
-/// fails (see the Rust `Scene::run`). Only the last step computes the
+/// fails. Only the last step computes the
 /// statistics that cost a pass of their own (kinetic energies, unbalanced
 /// and mean contact force); the state is bit for bit that of the same
 /// steps taken one by one. `done` (may be NULL) receives the number of
@@ -517,7 +519,7 @@ pub unsafe extern "C" fn dem2d_scene_step(
 /// `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
 /// scene; distinct scenes may be used from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -564,7 +566,7 @@ pub unsafe extern "C" fn dem2d_scene_run(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -594,7 +596,7 @@ pub unsafe extern "C" fn dem2d_scene_critical_time_step(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -623,7 +625,7 @@ pub unsafe extern "C" fn dem2d_scene_get_positions(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -643,7 +645,10 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 }
 
 /// The average contact stress (tension positive), row-major into
-/// `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+/// `sigma[4]`; with `kinetic != 0` the kinetic term is included. It is the
+/// stress of the forces last evaluated: before the first step, or after
+/// disks were added or moved, call `dem2d_scene_compute_forces` first
+/// (otherwise it reads zeros, or the forces of the last step).
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -652,7 +657,7 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -686,7 +691,7 @@ pub unsafe extern "C" fn dem2d_scene_stress(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -718,7 +723,7 @@ pub unsafe extern "C" fn dem2d_scene_set_contact_law(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -745,7 +750,7 @@ pub unsafe extern "C" fn dem2d_scene_set_velocity_gradient(
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -773,7 +778,7 @@ pub unsafe extern "C" fn dem2d_scene_get_cell(scene: *mut dem2d_scene, h: *mut f
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -829,7 +834,7 @@ fn copy_by_id(ids: &[u32], v: &[Vec2], dst: &mut [f64]) -> Result<()> {
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
