@@ -2,30 +2,43 @@
 //! atom` style frames), so that a host simulation can be analysed after the
 //! fact.
 //!
-//! A frame must give `id`, `x` and `y` (or scaled `xs`, `ys`) and either
-//! `radius` or `diameter`; `vx`, `vy` and `omegaz` are used when present.
+//! A frame must give `id`, `x` and `y` (or unwrapped `xu yu`, or scaled
+//! `xs ys` / `xsu ysu`) and either `radius` or `diameter`; `vx`, `vy` and a
+//! spin about z (`omegaz`, or LIGGGHTS' `omega[3]`) are used when present.
 //! The box must be orthogonal (`ITEM: BOX BOUNDS` with two numbers per
 //! line); `pp` in the first two directions makes it periodic. The z
-//! coordinate is ignored (a monolayer or a `dimension 2` run).
+//! coordinate is ignored (a monolayer or a `dimension 2` run). `ITEM: UNITS`
+//! and `ITEM: TIME` lines before a frame's timestep are read and skipped
+//! (the time is kept).
+//!
+//! The reader trusts nothing it reads: memory grows with the rows actually
+//! present (a declared atom count only bounds them), every value must be a
+//! finite number, atom ids must be distinct within a frame, and every
+//! refusal names the line and the field (the caller adds the file).
 
 use dem2d::geom::{Mat2, Real, Vec2};
+use std::collections::HashMap;
 
 /// One frame, rows in the file's order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
     /// The timestep of the frame.
     pub timestep: u64,
+    /// The simulation time (`ITEM: TIME`), when dumped.
+    pub time: Option<Real>,
+    /// The line of the frame's `ITEM: TIMESTEP` (1-based).
+    pub line: usize,
     /// Box lower corner (x, y).
     pub lo: Vec2,
     /// Box upper corner (x, y).
     pub hi: Vec2,
     /// Periodic in x and in y.
     pub periodic: [bool; 2],
-    /// Atom ids.
+    /// Atom ids (distinct).
     pub id: Vec<u64>,
-    /// Positions.
+    /// Positions, as dumped (scaled coordinates converted to box units).
     pub x: Vec<Vec2>,
-    /// Radii.
+    /// Radii (half the `diameter` column when that is what was dumped).
     pub radius: Vec<Real>,
     /// Velocities, when dumped.
     pub v: Option<Vec<Vec2>>,
@@ -40,143 +53,333 @@ impl Frame {
     }
 }
 
-fn num<T: std::str::FromStr>(s: Option<&str>, what: &str, line: usize) -> Result<T, String> {
-    s.ok_or_else(|| format!("line {line}: missing {what}"))?
+/// Lines with their 1-based numbers, one look-ahead.
+struct Lines<'a> {
+    it: std::iter::Peekable<std::iter::Enumerate<std::str::Lines<'a>>>,
+    /// Number of the last line of the text (for "ends after line" errors).
+    last: usize,
+}
+
+impl<'a> Lines<'a> {
+    fn next(&mut self) -> Option<(usize, &'a str)> {
+        let (k, l) = self.it.next()?;
+        self.last = k + 1;
+        Some((k + 1, l))
+    }
+    fn peek(&mut self) -> Option<&'a str> {
+        self.it.peek().map(|(_, l)| *l)
+    }
+    /// The next line, which must exist: `what` says what was expected.
+    fn need(&mut self, what: &str) -> Result<(usize, &'a str), String> {
+        let after = self.last;
+        self.next().ok_or_else(|| {
+            format!(
+                "line {}: the file ends where {what} was expected",
+                after + 1
+            )
+        })
+    }
+}
+
+/// Shortens a token for an error message.
+fn shown(s: &str) -> String {
+    let t: String = s.chars().take(40).collect();
+    if t.len() < s.len() {
+        format!("'{t}...'")
+    } else {
+        format!("'{t}'")
+    }
+}
+
+/// A finite number from `tok`, or an error naming the line and field.
+fn real(tok: Option<&str>, field: &str, ln: usize) -> Result<Real, String> {
+    let t = tok.ok_or_else(|| format!("line {ln}, {field}: missing"))?;
+    let v: Real = t
         .parse()
-        .map_err(|_| format!("line {line}: bad {what}"))
+        .map_err(|_| format!("line {ln}, {field}: {} is not a number", shown(t)))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("line {ln}, {field}: {} is not finite", shown(t)))
+    }
+}
+
+/// A non-negative integer from `tok`.
+fn count(tok: Option<&str>, field: &str, ln: usize) -> Result<u64, String> {
+    let t = tok.ok_or_else(|| format!("line {ln}, {field}: missing"))?;
+    t.parse().map_err(|_| {
+        format!(
+            "line {ln}, {field}: {} is not a non-negative integer",
+            shown(t)
+        )
+    })
+}
+
+/// Which columns of `ITEM: ATOMS` hold what.
+struct Columns {
+    n: usize,
+    id: usize,
+    x: usize,
+    y: usize,
+    scaled: bool,
+    r: usize,
+    diameter: bool,
+    v: Option<(usize, usize)>,
+    w: Option<usize>,
+    names: Vec<String>,
+}
+
+impl Columns {
+    fn parse(header: &str, ln: usize) -> Result<Columns, String> {
+        let names: Vec<String> = header.split_whitespace().map(String::from).collect();
+        let col = |name: &str| names.iter().position(|c| c == name);
+        let at = format!("line {ln} (ITEM: ATOMS)");
+        for (i, c) in names.iter().enumerate() {
+            if names[..i].contains(c) {
+                return Err(format!("{at}: column '{c}' is named twice"));
+            }
+        }
+        let id = col("id").ok_or(format!("{at}: no 'id' column"))?;
+        let pick = |pairs: &[(&str, &str, bool)]| {
+            pairs
+                .iter()
+                .find_map(|(a, b, s)| Some((col(a)?, col(b)?, *s)))
+        };
+        let (x, y, scaled) = pick(&[
+            ("x", "y", false),
+            ("xu", "yu", false),
+            ("xs", "ys", true),
+            ("xsu", "ysu", true),
+        ])
+        .ok_or(format!(
+            "{at}: no position columns ('x y', 'xu yu', 'xs ys' or 'xsu ysu')"
+        ))?;
+        let (r, diameter) = match (col("radius"), col("diameter")) {
+            (Some(c), _) => (c, false),
+            (_, Some(c)) => (c, true),
+            _ => return Err(format!("{at}: no 'radius' or 'diameter' column")),
+        };
+        Ok(Columns {
+            n: names.len(),
+            id,
+            x,
+            y,
+            scaled,
+            r,
+            diameter,
+            v: col("vx").zip(col("vy")),
+            w: col("omegaz").or(col("omega[3]")),
+            names,
+        })
+    }
 }
 
 /// Parses every frame of a dump file's text.
 pub fn parse(text: &str) -> Result<Vec<Frame>, String> {
-    let lines: Vec<&str> = text.lines().collect();
+    let mut lines = Lines {
+        it: text.lines().enumerate().peekable(),
+        last: 0,
+    };
     let mut frames = Vec::new();
-    let mut k = 0;
-    while k < lines.len() {
-        if lines[k].trim().is_empty() {
-            k += 1;
+    while let Some(l) = lines.peek() {
+        if l.trim().is_empty() {
+            lines.next();
             continue;
         }
-        if !lines[k].starts_with("ITEM: TIMESTEP") {
-            return Err(format!("line {}: expected 'ITEM: TIMESTEP'", k + 1));
-        }
-        let timestep: u64 = num(lines.get(k + 1).map(|s| s.trim()), "timestep", k + 2)?;
-        k += 2;
-        let mut n: Option<usize> = None;
-        let mut bounds: Option<(Vec2, Vec2, [bool; 2])> = None;
-        loop {
-            let l = *lines
-                .get(k)
-                .ok_or_else(|| format!("line {}: frame ends before its atoms", k + 1))?;
-            if l.starts_with("ITEM: NUMBER OF ATOMS") {
-                n = Some(num(
-                    lines.get(k + 1).map(|s| s.trim()),
-                    "atom count",
-                    k + 2,
-                )?);
-                k += 2;
-            } else if let Some(rest) = l.strip_prefix("ITEM: BOX BOUNDS") {
-                let flags: Vec<&str> = rest.split_whitespace().collect();
-                if flags.iter().any(|f| ["xy", "xz", "yz"].contains(f)) {
-                    return Err(format!("line {}: triclinic boxes are not read yet", k + 1));
-                }
-                let pp = |i: usize| flags.get(i).map(|f| *f == "pp").unwrap_or(false);
-                let mut lohi = [[0.0; 2]; 2];
-                for (d, row) in lohi.iter_mut().enumerate() {
-                    let mut it = lines
-                        .get(k + 1 + d)
-                        .ok_or_else(|| format!("line {}: missing box bounds", k + 2 + d))?
-                        .split_whitespace();
-                    row[0] = num(it.next(), "box bound", k + 2 + d)?;
-                    row[1] = num(it.next(), "box bound", k + 2 + d)?;
-                }
-                bounds = Some((
-                    Vec2::new(lohi[0][0], lohi[1][0]),
-                    Vec2::new(lohi[0][1], lohi[1][1]),
-                    [pp(0), pp(1)],
-                ));
-                k += 4;
-            } else if l.starts_with("ITEM: ATOMS") {
-                break;
-            } else {
-                return Err(format!("line {}: unexpected '{l}'", k + 1));
-            }
-        }
-        let n = n.ok_or("a frame without 'ITEM: NUMBER OF ATOMS'")?;
-        let (lo, hi, periodic) = bounds.ok_or("a frame without 'ITEM: BOX BOUNDS'")?;
-        let cols: Vec<&str> = lines[k]["ITEM: ATOMS".len()..].split_whitespace().collect();
-        let col = |name: &str| cols.iter().position(|c| *c == name);
-        let id_c = col("id").ok_or("the dump has no 'id' column")?;
-        let (xc, yc, scaled) = match (col("x"), col("y"), col("xs"), col("ys")) {
-            (Some(a), Some(b), _, _) => (a, b, false),
-            (_, _, Some(a), Some(b)) => (a, b, true),
-            _ => return Err("the dump has no 'x y' (or 'xs ys') columns".into()),
-        };
-        let (rc, diam) = match (col("radius"), col("diameter")) {
-            (Some(c), _) => (c, false),
-            (_, Some(c)) => (c, true),
-            _ => return Err("the dump has no 'radius' or 'diameter' column".into()),
-        };
-        let vcols = col("vx").zip(col("vy"));
-        let wc = col("omegaz");
-        let mut f = Frame {
-            timestep,
-            lo,
-            hi,
-            periodic,
-            id: Vec::with_capacity(n),
-            x: Vec::with_capacity(n),
-            radius: Vec::with_capacity(n),
-            v: vcols.map(|_| Vec::with_capacity(n)),
-            omega: wc.map(|_| Vec::with_capacity(n)),
-        };
-        for a in 0..n {
-            let ln = k + 2 + a;
-            let row: Vec<&str> = lines
-                .get(k + 1 + a)
-                .ok_or_else(|| format!("line {ln}: the frame has fewer than {n} atoms"))?
-                .split_whitespace()
-                .collect();
-            let g = |c: usize, what: &str| -> Result<Real, String> {
-                let v: Real = num(row.get(c).copied(), what, ln)?;
-                if v.is_finite() {
-                    Ok(v)
-                } else {
-                    Err(format!("line {ln}: {what} is not finite"))
-                }
-            };
-            f.id.push(num(row.get(id_c).copied(), "id", ln)?);
-            let (mut x, mut y) = (g(xc, "x")?, g(yc, "y")?);
-            if scaled {
-                x = lo.x + x * (hi.x - lo.x);
-                y = lo.y + y * (hi.y - lo.y);
-            }
-            f.x.push(Vec2::new(x, y));
-            let r = g(rc, "radius")?;
-            if r <= 0.0 {
-                return Err(format!("line {ln}: radius must be positive"));
-            }
-            f.radius.push(if diam { 0.5 * r } else { r });
-            if let (Some(v), Some((a, b))) = (f.v.as_mut(), vcols) {
-                v.push(Vec2::new(g(a, "vx")?, g(b, "vy")?));
-            }
-            if let (Some(w), Some(c)) = (f.omega.as_mut(), wc) {
-                w.push(g(c, "omegaz")?);
-            }
-        }
-        k += 1 + n;
-        frames.push(f);
+        frames.push(frame(&mut lines)?);
     }
     if frames.is_empty() {
-        return Err("no frames in the dump".into());
+        return Err("no frames in the dump (no 'ITEM: TIMESTEP' line)".into());
     }
     Ok(frames)
 }
 
+/// One frame, from its first line (`ITEM: UNITS`, `ITEM: TIME` or `ITEM:
+/// TIMESTEP`) to its last atom row.
+fn frame(lines: &mut Lines) -> Result<Frame, String> {
+    let mut time = None;
+    let (start, timestep) = loop {
+        let (ln, l) = lines.need("'ITEM: TIMESTEP'")?;
+        let l = l.trim_end();
+        if l == "ITEM: UNITS" {
+            lines.need("the units")?;
+        } else if l == "ITEM: TIME" {
+            let (vl, v) = lines.need("the time")?;
+            time = Some(real(v.split_whitespace().next(), "time", vl)?);
+        } else if l == "ITEM: TIMESTEP" {
+            let (vl, v) = lines.need("the timestep")?;
+            break (ln, count(v.split_whitespace().next(), "timestep", vl)?);
+        } else {
+            return Err(format!(
+                "line {ln}: expected 'ITEM: TIMESTEP', found {}",
+                shown(l)
+            ));
+        }
+    };
+    let mut n: Option<(u64, usize)> = None;
+    let mut bounds: Option<(Vec2, Vec2, [bool; 2])> = None;
+    let (hl, cols) = loop {
+        let (ln, l) = lines.need("'ITEM: ATOMS'")?;
+        if l.starts_with("ITEM: NUMBER OF ATOMS") {
+            if n.is_some() {
+                return Err(format!("line {ln}: a second 'ITEM: NUMBER OF ATOMS'"));
+            }
+            let (vl, v) = lines.need("the atom count")?;
+            n = Some((
+                count(v.split_whitespace().next(), "NUMBER OF ATOMS", vl)?,
+                vl,
+            ));
+        } else if let Some(rest) = l.strip_prefix("ITEM: BOX BOUNDS") {
+            if bounds.is_some() {
+                return Err(format!("line {ln}: a second 'ITEM: BOX BOUNDS'"));
+            }
+            bounds = Some(box_bounds(lines, rest, ln)?);
+        } else if let Some(rest) = l.strip_prefix("ITEM: ATOMS") {
+            break (ln, Columns::parse(rest, ln)?);
+        } else {
+            return Err(format!(
+                "line {ln}: expected 'ITEM: NUMBER OF ATOMS', 'ITEM: BOX BOUNDS' or 'ITEM: ATOMS', found {}",
+                shown(l)
+            ));
+        }
+    };
+    let (n, nl) = n.ok_or(format!(
+        "line {start}: the frame has no 'ITEM: NUMBER OF ATOMS' before its atoms (line {hl})"
+    ))?;
+    let (lo, hi, periodic) = bounds.ok_or(format!(
+        "line {start}: the frame has no 'ITEM: BOX BOUNDS' before its atoms (line {hl})"
+    ))?;
+    // Storage grows with the rows read, never with the declared count.
+    let mut f = Frame {
+        timestep,
+        time,
+        line: start,
+        lo,
+        hi,
+        periodic,
+        id: Vec::new(),
+        x: Vec::new(),
+        radius: Vec::new(),
+        v: cols.v.map(|_| Vec::new()),
+        omega: cols.w.map(|_| Vec::new()),
+    };
+    let mut seen: HashMap<u64, usize> = HashMap::new();
+    let name = |c: usize| format!("column {} '{}'", c + 1, cols.names[c]);
+    for row in 0..n {
+        let Some((ln, l)) = lines.next() else {
+            return Err(format!(
+                "line {}: the file ends after {row} of the {n} atoms the frame declares (line {nl})",
+                lines.last + 1
+            ));
+        };
+        if l.starts_with("ITEM:") {
+            return Err(format!(
+                "line {ln}: {} after {row} of the {n} atoms the frame declares (line {nl})",
+                shown(l.trim_end())
+            ));
+        }
+        let tok: Vec<&str> = l.split_whitespace().collect();
+        if tok.len() != cols.n {
+            return Err(format!(
+                "line {ln}: {} values, but 'ITEM: ATOMS' (line {hl}) names {} columns",
+                tok.len(),
+                cols.n
+            ));
+        }
+        let get = |c: usize| real(Some(tok[c]), &name(c), ln);
+        let id = count(Some(tok[cols.id]), &name(cols.id), ln)?;
+        if let Some(first) = seen.insert(id, ln) {
+            return Err(format!(
+                "line {ln}, {}: atom id {id} appears twice in the frame (first on line {first})",
+                name(cols.id)
+            ));
+        }
+        let (mut x, mut y) = (get(cols.x)?, get(cols.y)?);
+        if cols.scaled {
+            x = lo.x + x * (hi.x - lo.x);
+            y = lo.y + y * (hi.y - lo.y);
+            if !(x.is_finite() && y.is_finite()) {
+                return Err(format!(
+                    "line {ln}, {}: the scaled position is out of range",
+                    name(cols.x)
+                ));
+            }
+        }
+        let r = get(cols.r)?;
+        if r <= 0.0 {
+            return Err(format!(
+                "line {ln}, {}: {} must be positive",
+                name(cols.r),
+                shown(tok[cols.r])
+            ));
+        }
+        f.id.push(id);
+        f.x.push(Vec2::new(x, y));
+        f.radius.push(if cols.diameter { 0.5 * r } else { r });
+        if let (Some(v), Some((a, b))) = (f.v.as_mut(), cols.v) {
+            v.push(Vec2::new(get(a)?, get(b)?));
+        }
+        if let (Some(w), Some(c)) = (f.omega.as_mut(), cols.w) {
+            w.push(get(c)?);
+        }
+    }
+    if let Some(l) = lines.peek() {
+        let t = l.trim();
+        if !t.is_empty() && !t.starts_with("ITEM:") {
+            return Err(format!(
+                "line {}: a row beyond the {n} atoms the frame declares (line {nl})",
+                lines.last + 1
+            ));
+        }
+    }
+    Ok(f)
+}
+
+/// The three lines after `ITEM: BOX BOUNDS <flags>` (line `ln`).
+fn box_bounds(
+    lines: &mut Lines,
+    flags: &str,
+    ln: usize,
+) -> Result<(Vec2, Vec2, [bool; 2]), String> {
+    let flags: Vec<&str> = flags.split_whitespace().collect();
+    if flags.iter().any(|f| ["xy", "xz", "yz"].contains(f)) {
+        return Err(format!(
+            "line {ln}: a triclinic box (tilt factors); only orthogonal boxes are read"
+        ));
+    }
+    let pp = |i: usize| flags.get(i).map(|f| *f == "pp").unwrap_or(false);
+    let mut lohi = [[0.0; 2]; 3];
+    for (d, row) in lohi.iter_mut().enumerate() {
+        let axis = ["x", "y", "z"][d];
+        let (bl, b) = lines.need(&format!("the {axis} bounds of the box"))?;
+        let tok: Vec<&str> = b.split_whitespace().collect();
+        if tok.len() != 2 {
+            return Err(format!(
+                "line {bl}, {axis} box bounds: {} values, expected 'lo hi'",
+                tok.len()
+            ));
+        }
+        row[0] = real(Some(tok[0]), &format!("{axis}lo"), bl)?;
+        row[1] = real(Some(tok[1]), &format!("{axis}hi"), bl)?;
+        if d < 2 && !(row[1] > row[0] && (row[1] - row[0]).is_finite()) {
+            return Err(format!(
+                "line {bl}, {axis} box bounds: {axis}hi = {} must exceed {axis}lo = {}",
+                row[1], row[0]
+            ));
+        }
+    }
+    Ok((
+        Vec2::new(lohi[0][0], lohi[1][0]),
+        Vec2::new(lohi[0][1], lohi[1][1]),
+        [pp(0), pp(1)],
+    ))
+}
+
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    const TWO: &str = "ITEM: TIMESTEP
+    pub(crate) const TWO: &str = "ITEM: TIMESTEP
 10
 ITEM: NUMBER OF ATOMS
 2
@@ -211,19 +414,81 @@ ITEM: ATOMS id xs ys radius
         assert_eq!(f[0].omega.as_ref().unwrap()[0], 0.1);
         assert_eq!(f[1].x[0], Vec2::new(2.0, 1.0));
         assert_eq!(f[1].periodic, [false, true]);
+        assert_eq!(f[1].line, 12);
         assert!(f[1].v.is_none());
         assert_eq!(f[0].h(), Mat2::new(4.0, 0.0, 0.0, 2.0));
     }
 
     #[test]
+    fn units_and_time_items_are_read() {
+        let f = parse(&format!("ITEM: UNITS\nlj\nITEM: TIME\n0.25\n{TWO}")).unwrap();
+        assert_eq!(f[0].time, Some(0.25));
+        assert_eq!(f[0].line, 5);
+    }
+
+    #[test]
     fn broken_dumps_say_where() {
-        assert!(parse("").unwrap_err().contains("no frames"));
-        let e = parse(&TWO.replace("0.5 0.25", "0.5 nan")).unwrap_err();
-        assert!(e.contains("line 11"), "{e}");
-        let e = parse(&TWO.replace(" diameter", " mass")).unwrap_err();
-        assert!(e.contains("radius"), "{e}");
-        let e = parse(&TWO.replace("ITEM: NUMBER OF ATOMS\n2", "ITEM: NUMBER OF ATOMS\n3"))
-            .unwrap_err();
-        assert!(e.contains("line"), "{e}");
+        let err = |t: &str| parse(t).unwrap_err();
+        assert!(err("").contains("no frames"));
+        let e = err(&TWO.replace("0.5 0.25", "0.5 nan"));
+        assert!(
+            e.contains("line 11, column 4 'y'") && e.contains("not finite"),
+            "{e}"
+        );
+        let e = err(&TWO.replace(" diameter", " mass"));
+        assert!(
+            e.contains("line 9 (ITEM: ATOMS)") && e.contains("radius"),
+            "{e}"
+        );
+        let e = err(&TWO.replace("ITEM: NUMBER OF ATOMS\n2", "ITEM: NUMBER OF ATOMS\n3"));
+        assert!(
+            e.contains("line 12") && e.contains("after 2 of the 3"),
+            "{e}"
+        );
+        let e = err(&TWO.replace("1 1 0.5 0.25", "2 1 0.5 0.25"));
+        assert!(
+            e.contains("line 11") && e.contains("atom id 2 appears twice"),
+            "{e}"
+        );
+        assert!(e.contains("first on line 10"), "{e}");
+        let e = err(&TWO.replace("0.5 0 0.1", "0.5 0"));
+        assert!(
+            e.contains("line 10: 8 values") && e.contains("9 columns"),
+            "{e}"
+        );
+        let e = err(&TWO.replace("0 2\n-0.5", "2 2\n-0.5"));
+        assert!(e.contains("line 7, y box bounds"), "{e}");
+        let e = err(&TWO.replace(
+            "0 4\n0 2\n-0.5 0.5\nITEM: ATOMS id type",
+            "0 4\n0 inf\n-0.5 0.5\nITEM: ATOMS id type",
+        ));
+        assert!(e.contains("line 7, yhi") && e.contains("not finite"), "{e}");
+    }
+
+    #[test]
+    fn a_huge_declared_count_reserves_nothing() {
+        // 10^12 declared, one row: refused at the end of the file, not by an
+        // allocation failure.
+        let t = TWO.replace(
+            "ITEM: NUMBER OF ATOMS\n1\n",
+            "ITEM: NUMBER OF ATOMS\n1000000000000\n",
+        );
+        let e = parse(&t).unwrap_err();
+        assert!(e.contains("after 1 of the 1000000000000 atoms"), "{e}");
+        let t = TWO.replace(
+            "ITEM: NUMBER OF ATOMS\n2\n",
+            "ITEM: NUMBER OF ATOMS\n18446744073709551615\n",
+        );
+        let e = parse(&t).unwrap_err();
+        assert!(
+            e.contains("line 12: 'ITEM: TIMESTEP' after 2 of the"),
+            "{e}"
+        );
+        let t = TWO.replace(
+            "ITEM: NUMBER OF ATOMS\n2\n",
+            "ITEM: NUMBER OF ATOMS\n18446744073709551616\n",
+        );
+        let e = parse(&t).unwrap_err();
+        assert!(e.contains("line 4, NUMBER OF ATOMS"), "{e}");
     }
 }

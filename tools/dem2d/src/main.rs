@@ -10,6 +10,8 @@ mod charts;
 mod checkpoint;
 mod correlation;
 mod dump;
+#[cfg(test)]
+mod dump_fuzz;
 mod experiment;
 mod fabric;
 mod host;
