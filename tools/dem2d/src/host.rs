@@ -3,36 +3,99 @@
 //!
 //! Contacts are found geometrically with the kernel's own detection (a disk
 //! pair overlaps: a contact whose "force" is the overlap), which is what a
-//! linear contact law's force is proportional to. Motion is the
-//! displacement between two frames (first and last of one file, or the
-//! first of each of two files), or, for a single frame, the dumped
-//! velocities and `omegaz`. Rotations between two frames are not in a
-//! position dump and are taken as zero (the spin columns of the maps are
-//! then empty).
+//! linear contact law's force is proportional to. Positions stay in the
+//! dump's frame: a row inside the box keeps its coordinates exactly, a row
+//! outside a periodic box is wrapped into it (`lo + h [0, 1)`).
+//!
+//! The motion is one of:
+//! - the displacement between two frames (first and last of one file, or
+//!   the first of each of two files), matched by atom id; rotations are not
+//!   in a position dump and are left out;
+//! - for a single frame with `vx vy`, the velocities, with the affine part
+//!   of the box's deformation that they imply: a least-squares fit of
+//!   `v = c + L (x - xbar)` over all particles (full velocities, as LAMMPS
+//!   dumps them, carry the streaming part of a deforming box), or the
+//!   gradient given with `--cell-gradient`; spins from `omegaz`;
+//! - for a single frame without velocities, none: the structure only.
 
 use crate::dump::{self, Frame};
-use crate::snapshot::{analyse, analyse_motion, Analysis, State};
+use crate::snapshot::{analyse_motion, analyse_structure, displacements, Analysis, State};
 use dem2d::cell::Cell;
 use dem2d::contact::Frictionless;
-use dem2d::geom::Mat2;
+use dem2d::geom::{Mat2, Real, Vec2};
 use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
 use std::collections::HashMap;
 use std::path::Path;
 
+/// Settings of the analysis of dumps.
+#[derive(Clone, Debug)]
+pub struct HostOptions {
+    /// Slip-pattern angle (degrees).
+    pub beta: Real,
+    /// The periodic box's velocity gradient for a single frame's
+    /// velocities, instead of the fit.
+    pub cell_gradient: Option<Mat2>,
+}
+
+/// Positions wrapped into a periodic box, `lo + h [0, 1)`; rows already in
+/// it keep their exact coordinates.
+fn wrapped(f: &Frame, periodic: bool) -> Vec<Vec2> {
+    if !periodic {
+        return f.x.clone();
+    }
+    let w = f.hi - f.lo;
+    let wrap = |x: Real, lo: Real, hi: Real, w: Real| {
+        if (lo..hi).contains(&x) {
+            return x;
+        }
+        let s = (x - lo) / w;
+        let y = lo + (s - s.floor()) * w;
+        if y < hi {
+            y
+        } else {
+            lo
+        }
+    };
+    f.x.iter()
+        .map(|p| {
+            Vec2::new(
+                wrap(p.x, f.lo.x, f.hi.x, w.x),
+                wrap(p.y, f.lo.y, f.hi.y, w.y),
+            )
+        })
+        .collect()
+}
+
 /// The state of a frame with its contacts, in the frame's row order.
 fn state_of(f: &Frame) -> Result<State, String> {
     let n = f.x.len();
-    let h = f.h();
-    let periodic = f.periodic[0] && f.periodic[1];
-    if f.periodic[0] != f.periodic[1] {
-        return Err("boxes periodic in one direction only are not analysed yet".into());
+    if n == 0 {
+        return Err(format!("the frame at line {} has no atoms", f.line));
     }
+    let h = f.h();
+    if f.periodic[0] != f.periodic[1] {
+        return Err(format!(
+            "the box of the frame at line {} is periodic in one direction only; only boxes \
+             periodic in x and y (pp pp) or in neither are analysed",
+            f.line
+        ));
+    }
+    let periodic = f.periodic[0];
+    let x = wrapped(f, periodic);
     let cell = if periodic {
-        Cell::periodic_rect(h[(0, 0)], h[(1, 1)])
+        Cell {
+            origin: f.lo,
+            ..Cell::periodic_rect(h[(0, 0)], h[(1, 1)])
+        }
     } else {
         // Room around the particles: the box need not bound their disks.
-        let pad = 2.0 * f.radius.iter().cloned().fold(0.0, f64::max);
-        Cell::open_box(-pad, -pad, h[(0, 0)] + pad, h[(1, 1)] + pad)
+        let pad = 2.0 * f.radius.iter().cloned().fold(0.0, Real::max);
+        let (mut lo, mut hi) = (f.lo, f.hi);
+        for p in &x {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        Cell::open_box(lo.x - pad, lo.y - pad, hi.x + pad, hi.y + pad)
     };
     let model = ContactModel::Frictionless(Frictionless {
         kn: 1.0,
@@ -42,30 +105,55 @@ fn state_of(f: &Frame) -> Result<State, String> {
     p.max_overlap_fraction = 1.0;
     let mut caps = Capacities::for_particles(n);
     caps.pairs = 8 * n + 64;
-    let mut sc =
-        Scene::new(caps, p, cell).map_err(|e| format!("contact detection: {}", e.as_str()))?;
-    for (x, r) in f.x.iter().zip(&f.radius) {
-        sc.add_disk(&Disk::at_rest(x - f.lo, *r, 1.0))
-            .map_err(|e| format!("contact detection: {}", e.as_str()))?;
+    let detect = |e: dem2d::status::Status| {
+        let hint = if e == dem2d::status::Status::CellTooSmall {
+            ": the periodic box must be wider than a few of the largest disks"
+        } else {
+            ""
+        };
+        format!("contact detection: {}{hint}", e.as_str())
+    };
+    let mut sc = Scene::new(caps, p, cell).map_err(detect)?;
+    for (x, r) in x.iter().zip(&f.radius) {
+        sc.add_disk(&Disk::at_rest(*x, *r, 1.0)).map_err(detect)?;
     }
-    sc.compute_forces()
-        .map_err(|e| format!("contact detection: {}", e.as_str()))?;
+    sc.compute_forces().map_err(detect)?;
     let mut s = State::capture(&sc, 0.0);
-    if let Some(v) = &f.v {
-        s.v = v.clone();
+    // The scene may hold a particle at another image of its dumped
+    // position: express the contacts' shifts against the dumped positions.
+    if periodic {
+        let hinv = h.try_inverse().ok_or("degenerate box")?;
+        let k: Vec<[i32; 2]> =
+            s.x.iter()
+                .zip(&x)
+                .map(|(xs, xd)| {
+                    let m = hinv * (xs - xd);
+                    [m.x.round() as i32, m.y.round() as i32]
+                })
+                .collect();
+        for c in &mut s.contacts {
+            let [a, b] = c.0;
+            let (ka, kb) = (k[a as usize], k[b as usize]);
+            c.1 = [c.1[0] + kb[0] - ka[0], c.1[1] + kb[1] - ka[1]];
+        }
     }
-    if let Some(w) = &f.omega {
-        s.omega = w.clone();
-    }
+    s.x = x;
+    s.origin = f.lo;
+    s.ids = f.id.clone();
+    s.velocities = f.v.is_some();
+    s.v = f.v.clone().unwrap_or_else(|| vec![Vec2::zeros(); n]);
+    s.omega = f.omega.clone().unwrap_or_else(|| vec![0.0; n]);
     Ok(s)
+}
+
+/// Reads the frames of a dump file, the errors naming it.
+pub fn read(p: &Path) -> Result<Vec<Frame>, String> {
+    let t = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+    dump::parse(&t).map_err(|e| format!("{}: {e}", p.display()))
 }
 
 /// Reads the frames to compare from one or two files.
 pub fn frames(files: &[&Path]) -> Result<(Frame, Option<Frame>), String> {
-    let read = |p: &Path| -> Result<Vec<Frame>, String> {
-        let t = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-        dump::parse(&t).map_err(|e| format!("{}: {e}", p.display()))
-    };
     match files {
         [one] => {
             let mut fr = read(one)?;
@@ -77,32 +165,107 @@ pub fn frames(files: &[&Path]) -> Result<(Frame, Option<Frame>), String> {
     }
 }
 
-/// The analysis of the motion from `a` to `b` (or of `a`'s velocities).
-pub fn analyse_frames(a: &Frame, b: Option<&Frame>, beta: f64) -> Result<Analysis, String> {
+/// The least-squares velocity gradient of `v = c + L (x - xbar)` over the
+/// particles, or `None` when the positions do not span the plane.
+pub fn fit_gradient(x: &[Vec2], v: &[Vec2]) -> Option<Mat2> {
+    let n = x.len() as Real;
+    let xbar = x.iter().sum::<Vec2>() / n;
+    let vbar = v.iter().sum::<Vec2>() / n;
+    let mut m = Mat2::zeros();
+    let mut b = Mat2::zeros();
+    for (xi, vi) in x.iter().zip(v) {
+        let dx = xi - xbar;
+        m += dx * dx.transpose();
+        b += (vi - vbar) * dx.transpose();
+    }
+    Some(b * m.try_inverse()?)
+}
+
+/// The analysis of the motion from `a` to `b` (or of `a`'s velocities, or
+/// of `a`'s structure alone), and a line saying which.
+pub fn analyse_frames(
+    a: &Frame,
+    b: Option<&Frame>,
+    o: &HostOptions,
+) -> Result<(Analysis, String), String> {
     let sa = state_of(a)?;
     match b {
         Some(b) => {
+            if b.id.len() != a.id.len() {
+                return Err(format!(
+                    "the two frames hold different atoms ({} and {})",
+                    a.id.len(),
+                    b.id.len()
+                ));
+            }
+            if b.periodic != a.periodic {
+                return Err("the two frames' boxes differ in periodicity".into());
+            }
             let index: HashMap<u64, usize> =
                 b.id.iter().enumerate().map(|(k, id)| (*id, k)).collect();
             let mut sb = sa.clone();
             sb.h = b.h();
+            sb.origin = b.lo;
+            let xb = wrapped(b, sa.periodic);
             for (k, id) in a.id.iter().enumerate() {
                 let j = *index.get(id).ok_or_else(|| {
-                    format!("atom {id} of the first frame is missing from the second")
+                    format!(
+                        "atom {id} of the frame at line {} is missing from the frame at line {}",
+                        a.line, b.line
+                    )
                 })?;
-                sb.x[k] = b.x[j] - b.lo;
+                // Relative to the box corner, so that the box's deformation
+                // maps the corner to the corner.
+                sb.x[k] = xb[j] - b.lo;
             }
-            if b.id.len() != a.id.len() {
-                return Err("the two frames hold different atoms".into());
+            let mut s0 = sa.clone();
+            for x in &mut s0.x {
+                *x -= a.lo;
             }
-            analyse(&sa, &sb, beta, 0.1, 0.1)
+            let (disp, _, gradient) = displacements(&s0, &sb)?;
+            let rot = vec![0.0; disp.len()];
+            let mut an = analyse_motion(&sa, disp, rot, gradient, 0.0, o.beta, 0.1, 0.1)?;
+            an.rotations = false;
+            an.notes
+                .push("rotations are not in a position dump: left out".into());
+            let label = format!(
+                "displacements from timestep {} to {}",
+                a.timestep, b.timestep
+            );
+            Ok((an, label))
         }
-        None => {
-            let v =
-                a.v.clone()
-                    .ok_or("a single frame needs vx vy columns (or give two frames)")?;
-            let w = a.omega.clone().unwrap_or_else(|| vec![0.0; v.len()]);
-            analyse_motion(&sa, v, w, Mat2::zeros(), 0.0, beta, 0.1, 0.1)
-        }
+        None => match &a.v {
+            None => Ok((
+                analyse_structure(&sa)?,
+                format!("timestep {} (structure only)", a.timestep),
+            )),
+            Some(v) => {
+                let (l, how) = match o.cell_gradient {
+                    Some(l) => (l, "given with --cell-gradient"),
+                    None => (
+                        fit_gradient(&sa.x, v)
+                            .ok_or("the particle positions do not span the plane")?,
+                        "fitted to the velocities",
+                    ),
+                };
+                let w = sa.omega.clone();
+                let mut an = analyse_motion(&sa, v.clone(), w, l, 0.0, o.beta, 0.1, 0.1)?;
+                an.velocities = true;
+                an.rotations = a.omega.is_some();
+                if !an.rotations {
+                    an.notes
+                        .push("no omegaz column: spins and rotation maps left out".into());
+                }
+                let label = format!(
+                    "velocities at timestep {}, box velocity gradient {how} [[{:.6e}, {:.6e}], [{:.6e}, {:.6e}]]",
+                    a.timestep,
+                    l[(0, 0)],
+                    l[(0, 1)],
+                    l[(1, 0)],
+                    l[(1, 1)]
+                );
+                Ok((an, label))
+            }
+        },
     }
 }

@@ -6,6 +6,7 @@
 //! dem2d study speed-accuracy [--out DIR] [--quick]
 //! ```
 
+mod analyse;
 mod charts;
 mod checkpoint;
 mod correlation;
@@ -72,11 +73,13 @@ const USAGE: &str = "usage:
       papers beside dem2d's, with a verdict (default dem2d-reproduce).
   dem2d scene [--kind biaxial|walled] [--quick]
       Prints the default scene file (every field, with its default).
-  dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG] [--force]
+  dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG] [--force] [--quiet]
+            [--cell-gradient L11,L12,L21,L22]
       Void cells of a LAMMPS or LIGGGHTS dump (columns id, x y or xs ys,
       radius or diameter; vx vy omegaz optional): contacts from overlaps,
       motion from the first to the last frame (or DUMP to DUMP2), or the
-      velocities of a single frame. Writes the snapshot tables, maps and VTK.
+      velocities of a single frame, or the structure alone. Writes the
+      snapshot tables, maps and VTK (dem2d analyse --help for more).
   dem2d study speed-accuracy [--out DIR] [--quick] [--quiet]
       The speed-against-accuracy study (CSV and SVG into docs/charts).";
 
@@ -155,9 +158,11 @@ fn real_main(args: &[String]) -> Result<(), String> {
     if cmd == "reproduce" {
         return reproduce::main(&args[1..]);
     }
+    if cmd == "analyse" {
+        return analyse::main(&args[1..]);
+    }
     let (mut quick, mut force, mut quiet) = (false, false, false);
     let mut out: Option<PathBuf> = None;
-    let mut beta: Option<f64> = None;
     let mut every: u64 = 100;
     let mut stop_after: Option<u64> = None;
     let mut resume: Option<PathBuf> = None;
@@ -167,15 +172,19 @@ fn real_main(args: &[String]) -> Result<(), String> {
         v.parse().map_err(|_| format!("{what} {v}: not a count"))
     };
     let mut files: Vec<PathBuf> = Vec::new();
+    let mut seen: Vec<&str> = Vec::new();
     while let Some(a) = it.next() {
+        if a.starts_with('-') {
+            seen.push(a);
+        }
         match a.as_str() {
+            "-h" | "--help" if cmd != "--help" && cmd != "-h" => {
+                println!("{USAGE}");
+                return Ok(());
+            }
             "--checkpoint-every" => every = count(it.next(), "--checkpoint-every")?,
             "--stop-after" => stop_after = Some(count(it.next(), "--stop-after")?),
             "--resume" => resume = Some(it.next().ok_or("--resume needs a folder")?.into()),
-            "--beta" => {
-                let v = it.next().ok_or("--beta needs an angle in degrees")?;
-                beta = Some(v.parse().map_err(|_| format!("--beta {v}: not a number"))?);
-            }
             "--kind" => kind = Some(it.next().ok_or("--kind needs biaxial or walled")?.clone()),
             "--quick" => quick = true,
             "--force" => force = true,
@@ -185,10 +194,14 @@ fn real_main(args: &[String]) -> Result<(), String> {
             s => files.push(s.into()),
         }
     }
-    if cmd == "analyse" {
-        let dir = out.unwrap_or_else(|| PathBuf::from("dem2d-analysis"));
-        let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-        return analyse_dumps(&refs, &dir, beta.unwrap_or(52.0), force, quiet);
+    // `scene` prints a scene file: the run's options are not its own.
+    if let Some(o) = seen
+        .iter()
+        .find(|o| cmd == "scene" && !["--kind", "--quick"].contains(o))
+    {
+        return Err(format!(
+            "scene: {o} is not an option of dem2d scene\n{USAGE}"
+        ));
     }
     if let Some(dir) = resume {
         if !files.is_empty() || quick || out.is_some() {
@@ -575,39 +588,6 @@ fn write_snapshot(sd: &Path, a: &snapshot::Analysis, beta: f64, label: &str) -> 
         &sd.join("deformation.svg"),
     )?;
     charts::spin_map(a, &sd.join("rotation.svg"))
-}
-
-fn analyse_dumps(
-    files: &[&Path],
-    dir: &Path,
-    beta: f64,
-    force: bool,
-    quiet: bool,
-) -> Result<(), String> {
-    let (a, b) = host::frames(files)?;
-    prepare_output(dir, force)?;
-    let an = host::analyse_frames(&a, b.as_ref(), beta)?;
-    let label = match &b {
-        Some(b) => format!("timesteps {} to {}", a.timestep, b.timestep),
-        None => format!("timestep {} (velocities)", a.timestep),
-    };
-    write_snapshot(dir, &an, beta, &label)?;
-    let [nodes, edges, cells, rattlers] = an.counts;
-    let mut s = format!(
-        "{} particles, {label}: {nodes} load-bearing ({rattlers} rattlers), {edges} contacts, {cells} void cells\n",
-        a.id.len()
-    );
-    for (k, v) in &an.structures {
-        let _ = writeln!(s, "    {k} = {v:.4}");
-    }
-    for line in fabric_lines(&an) {
-        let _ = writeln!(s, "{line}");
-    }
-    output::write(dir, "summary.txt", &s).map_err(|e| format!("{}: {e}", dir.display()))?;
-    if !quiet {
-        print!("{s}");
-    }
-    Ok(())
 }
 
 fn summary(sf: &SceneFile, o: &Loading, wall: f64) -> String {

@@ -1,0 +1,357 @@
+//! `dem2d analyse DUMP [DUMP2] [options]`: its arguments, and its output
+//! folder, which appears complete or not at all.
+//!
+//! Every file is written into a staging folder beside the output folder
+//! (`.NAME.partial-PID`), each through a temporary file and a rename; the
+//! staging folder becomes the output folder (or its files move into an
+//! existing one, with `--force`) only when all are written. A failure at
+//! any point removes the staging folder, so no empty or half-written
+//! output folder is left, and the error names the file.
+
+use crate::host::{self, HostOptions};
+use crate::output;
+use crate::snapshot::Analysis;
+use dem2d::geom::Mat2;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The command's help.
+pub const HELP: &str = "usage: dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG]
+                     [--cell-gradient L11,L12,L21,L22] [--force] [--quiet]
+  The void cells of a LAMMPS or LIGGGHTS text dump (dump custom: columns id,
+  x y (or xu yu, xs ys, xsu ysu), radius or diameter; vx vy and omegaz
+  optional; an orthogonal box, periodic (pp pp) or not). Contacts are the
+  overlapping disk pairs. The motion is:
+    two frames (the first and last of DUMP, or the first of DUMP and of
+      DUMP2): the displacements between them, matched by atom id;
+    one frame with vx vy: the velocities, with the box's velocity gradient
+      fitted to them by least squares (v = c + L x), or given with
+      --cell-gradient;
+    one frame without velocities: none; the structure only (graph, cells,
+      fabric), the motion's tables and maps are left out with a note.
+  Writes into DIR (default dem2d-analysis): summary.txt, cell.csv,
+  cells.csv, cell_vertices.csv, particles.csv, fabric.csv, cells.vtk,
+  particles.vtk and the maps (slip_plus.svg, slip_minus.svg,
+  deformation.svg, rotation.svg) the motion allows; the README lists every
+  column with its units. An existing non-empty DIR is only written into
+  with --force; on failure nothing is left behind.
+options:
+  --out DIR        the output folder
+  --beta DEG       the slip-pattern angle in degrees (default 52)
+  --cell-gradient L11,L12,L21,L22
+                   the periodic box's velocity gradient (1/time) for a
+                   single frame's velocities, instead of the fit
+  --force          write into an existing non-empty folder
+  --quiet          print nothing on success
+  -h, --help       this text";
+
+/// `dem2d analyse` with the arguments after the command name.
+pub fn main(args: &[String]) -> Result<(), String> {
+    let mut it = args.iter();
+    let (mut force, mut quiet) = (false, false);
+    let mut out: Option<PathBuf> = None;
+    let mut beta = 52.0;
+    let mut cell_gradient = None;
+    let mut files: Vec<PathBuf> = Vec::new();
+    let value = |v: Option<&String>, opt: &str, what: &str| -> Result<String, String> {
+        match v {
+            Some(v) if !v.starts_with("--") => Ok(v.clone()),
+            _ => Err(format!("analyse: {opt} needs {what}")),
+        }
+    };
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "-h" | "--help" => {
+                println!("{HELP}");
+                return Ok(());
+            }
+            "--force" => force = true,
+            "--quiet" => quiet = true,
+            "--out" => out = Some(value(it.next(), "--out", "a folder")?.into()),
+            "--beta" => {
+                let v = value(it.next(), "--beta", "an angle in degrees")?;
+                beta = v
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|b| b.is_finite())
+                    .ok_or(format!(
+                        "analyse: --beta {v}: the slip-pattern angle must be a finite number of degrees"
+                    ))?;
+            }
+            "--cell-gradient" => {
+                let v = value(it.next(), "--cell-gradient", "L11,L12,L21,L22")?;
+                let l: Vec<f64> = v
+                    .split(',')
+                    .map(|t| t.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .ok()
+                    .filter(|l: &Vec<f64>| l.len() == 4 && l.iter().all(|x| x.is_finite()))
+                    .ok_or(format!(
+                        "analyse: --cell-gradient {v}: four finite numbers L11,L12,L21,L22 (1/time)"
+                    ))?;
+                cell_gradient = Some(Mat2::new(l[0], l[1], l[2], l[3]));
+            }
+            s if s.starts_with('-') && s.len() > 1 => {
+                return Err(format!(
+                    "analyse: unknown option {s} (see dem2d analyse --help)"
+                ))
+            }
+            s => files.push(s.into()),
+        }
+    }
+    if files.is_empty() || files.len() > 2 {
+        return Err(format!(
+            "analyse: give one dump file (its first and last frames, or its only frame) or two\n{HELP}"
+        ));
+    }
+    let dir = out.unwrap_or_else(|| PathBuf::from("dem2d-analysis"));
+    check_output(&dir, force)?;
+    let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    let (a, b) = host::frames(&refs)?;
+    if cell_gradient.is_some() && (b.is_some() || a.v.is_none()) {
+        return Err(
+            "analyse: --cell-gradient is for a single frame's velocities (one frame with vx vy)"
+                .into(),
+        );
+    }
+    let opts = HostOptions {
+        beta,
+        cell_gradient,
+    };
+    let (an, label) = host::analyse_frames(&a, b.as_ref(), &opts)
+        .map_err(|e| format!("{}: {e}", files[0].display()))?;
+    let summary = summary(&an, &label, a.id.len());
+    write_all(&dir, &an, &label, beta, &summary)?;
+    if !quiet {
+        print!("{summary}");
+    }
+    Ok(())
+}
+
+/// Refuses an existing non-empty output folder without `--force`, before
+/// any work.
+fn check_output(dir: &Path, force: bool) -> Result<(), String> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(format!(
+                "output folder {} exists and is not a folder",
+                dir.display()
+            ));
+        }
+        let empty = std::fs::read_dir(dir)
+            .map(|mut d| d.next().is_none())
+            .map_err(|e| format!("{}: {e}", dir.display()))?;
+        if !empty && !force {
+            return Err(format!(
+                "output folder {} exists and is not empty; pass --force to write over it or choose another with --out",
+                dir.display()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The summary: what was analysed, the counts, the notes, the structure
+/// and fabric values.
+fn summary(an: &Analysis, label: &str, n: usize) -> String {
+    let [nodes, edges, cells, rattlers] = an.counts;
+    let mut s = format!(
+        "{n} particles, {label}: {nodes} load-bearing ({rattlers} rattlers), {edges} contacts, {cells} void cells\n"
+    );
+    if an.motion {
+        let l = an.mean_gradient;
+        let _ = writeln!(
+            s,
+            "    mean {} gradient of the cells [[{:.6e}, {:.6e}], [{:.6e}, {:.6e}]]",
+            if an.velocities {
+                "velocity"
+            } else {
+                "displacement"
+            },
+            l[(0, 0)],
+            l[(0, 1)],
+            l[(1, 0)],
+            l[(1, 1)]
+        );
+    }
+    for note in &an.notes {
+        let _ = writeln!(s, "    note: {note}");
+    }
+    for (k, v) in &an.structures {
+        let _ = writeln!(s, "    {k} = {v:.4}");
+    }
+    for line in crate::fabric_lines(an) {
+        let _ = writeln!(s, "{line}");
+    }
+    s
+}
+
+/// A folder that is removed, with the parents created for it, unless it
+/// is kept.
+struct Staging {
+    path: PathBuf,
+    created_top: Option<PathBuf>,
+    keep: bool,
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.keep {
+            let _ = std::fs::remove_dir_all(&self.path);
+            if let Some(top) = &self.created_top {
+                let _ = std::fs::remove_dir_all(top);
+            }
+        }
+    }
+}
+
+/// The first missing folder on the way to `dir` (the one to remove again).
+fn first_missing(dir: &Path) -> Option<PathBuf> {
+    let mut top = None;
+    let mut p = Some(dir);
+    while let Some(q) = p {
+        if q.as_os_str().is_empty() || q.exists() {
+            break;
+        }
+        top = Some(q.to_path_buf());
+        p = q.parent();
+    }
+    top
+}
+
+/// Writes every output of `an` into `dir`, all or nothing.
+fn write_all(
+    dir: &Path,
+    an: &Analysis,
+    label: &str,
+    beta: f64,
+    summary: &str,
+) -> Result<(), String> {
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = dir
+        .file_name()
+        .ok_or(format!("{}: not a folder name", dir.display()))?
+        .to_string_lossy()
+        .into_owned();
+    let created_top = first_missing(&parent);
+    let path = parent.join(format!(".{name}.partial-{}", std::process::id()));
+    let mut staging = Staging {
+        path: path.clone(),
+        created_top,
+        keep: false,
+    };
+    std::fs::create_dir_all(&path).map_err(|e| format!("creating {}: {e}", dir.display()))?;
+    let names = write_files(&path, dir, an, label, beta, summary)?;
+    // All written: the staging folder becomes the output folder, or its
+    // files move into the existing one.
+    if !dir.exists() {
+        std::fs::rename(&path, dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    } else {
+        for n in &names {
+            std::fs::rename(path.join(n), dir.join(n))
+                .map_err(|e| format!("writing {}: {e}", dir.join(n).display()))?;
+        }
+    }
+    staging.keep = !path.exists();
+    Ok(())
+}
+
+/// The files of the analysis into `stage`, errors naming them under
+/// `dir`; returns their names.
+fn write_files(
+    stage: &Path,
+    dir: &Path,
+    an: &Analysis,
+    label: &str,
+    beta: f64,
+    summary: &str,
+) -> Result<Vec<&'static str>, String> {
+    let mut names = Vec::new();
+    let renamed = |e: String, n: &str| {
+        e.replace(
+            &stage.join(n).display().to_string(),
+            &dir.join(n).display().to_string(),
+        )
+    };
+    let mut put = |n: &'static str, text: &str| -> Result<(), String> {
+        output::write_atomic(&stage.join(n), text).map_err(|e| renamed(e, n))?;
+        names.push(n);
+        Ok(())
+    };
+    let (h, o, l) = (an.start.h, an.start.origin, an.cell_gradient);
+    put(
+        "cell.csv",
+        &format!(
+            "h11,h12,h21,h22,periodic,xlo,ylo,L11,L12,L21,L22\n{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e},{:e},{:e}\n",
+            h[(0, 0)],
+            h[(0, 1)],
+            h[(1, 0)],
+            h[(1, 1)],
+            an.start.periodic as u8,
+            o.x,
+            o.y,
+            l[(0, 0)],
+            l[(0, 1)],
+            l[(1, 0)],
+            l[(1, 1)]
+        ),
+    )?;
+    put("cells.csv", &output::cells_csv(an))?;
+    put("cell_vertices.csv", &output::cell_vertices_csv(an))?;
+    put("particles.csv", &output::particles_csv(an))?;
+    put("fabric.csv", &output::fabric_csv(an))?;
+    put("cells.vtk", &output::cells_vtk(an))?;
+    put("particles.vtk", &output::particles_vtk(an))?;
+    put("summary.txt", summary)?;
+    // The maps draw the box from its corner.
+    let mut m = an.clone();
+    for c in &mut m.cells {
+        for p in &mut c.polygon {
+            *p -= o;
+        }
+    }
+    for x in &mut m.start.x {
+        *x -= o;
+    }
+    let mut chart = |n: &'static str, draw: &dyn Fn(&Path) -> Result<(), String>| {
+        let tmp = stage.join(format!("{n}.tmp"));
+        draw(&tmp)
+            .and_then(|()| std::fs::rename(&tmp, stage.join(n)).map_err(|e| e.to_string()))
+            .map_err(|e| format!("writing {}: {e}", dir.join(n).display()))?;
+        names.push(n);
+        Ok::<(), String>(())
+    };
+    if m.deformation {
+        chart("slip_plus.svg", &|p| {
+            crate::charts::cell_map(
+                &m,
+                &|c| m.cells[c].slip[0],
+                &format!("Slip deviations beta+ = {beta} deg, {label}"),
+                p,
+            )
+        })?;
+        chart("slip_minus.svg", &|p| {
+            crate::charts::cell_map(
+                &m,
+                &|c| m.cells[c].slip[1],
+                &format!("Slip deviations beta- = {beta} deg, {label}"),
+                p,
+            )
+        })?;
+        chart("deformation.svg", &|p| {
+            crate::charts::cell_map(
+                &m,
+                &|c| m.cells[c].d_ratio,
+                &format!("|D_i| / |D|, {label}"),
+                p,
+            )
+        })?;
+    }
+    if m.rotations {
+        chart("rotation.svg", &|p| crate::charts::spin_map(&m, p))?;
+    }
+    Ok(names)
+}
