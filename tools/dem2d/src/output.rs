@@ -358,3 +358,29 @@ pub fn write_atomic_with(
         format!("writing {}: {e}", path.display())
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_write_that_fails_midway_leaves_neither_file_nor_temporary() {
+        let dir = std::env::temp_dir().join(format!("dem2d-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("slip_plus.svg");
+        // As a full disk does: part of the content, then an error.
+        let e = write_atomic_with(&path, |f| {
+            f.write_all(b"<svg")?;
+            Err(io::Error::new(io::ErrorKind::StorageFull, "no space left"))
+        })
+        .unwrap_err();
+        assert!(
+            e.contains(&path.display().to_string()) && e.contains("no space"),
+            "{e}"
+        );
+        assert!(std::fs::read_dir(&dir).unwrap().next().is_none());
+        write_atomic(&path, "<svg/>").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "<svg/>");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
