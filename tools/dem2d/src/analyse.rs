@@ -120,10 +120,55 @@ pub fn main(args: &[String]) -> Result<(), String> {
     };
     let (an, label) = host::analyse_frames(&a, b.as_ref(), &opts)
         .map_err(|e| format!("{}: {e}", files[0].display()))?;
+    let mut an = an;
+    finite(&an).map_err(|e| format!("{}: {e}", files[0].display()))?;
+    let undefined: Vec<String> = an
+        .fabric
+        .iter()
+        .filter(|(_, v)| !v.is_finite())
+        .map(|(k, _)| k.clone())
+        .collect();
+    if !undefined.is_empty() {
+        an.fabric.retain(|(_, v)| v.is_finite());
+        an.notes.push(format!(
+            "fabric values undefined for this packing, left out: {}",
+            undefined.join(", ")
+        ));
+    }
     let summary = summary(&an, &label, a.id.len());
     write_all(&dir, &an, &label, beta, &summary)?;
     if !quiet {
         print!("{summary}");
+    }
+    Ok(())
+}
+
+/// Refuses an analysis with a non-finite value in a written column (a
+/// motion so large that the gradients overflow), before anything is
+/// written.
+fn finite(an: &Analysis) -> Result<(), String> {
+    let bad = |what: &str, k: usize| {
+        Err(format!(
+            "the analysis overflows ({what} {k} is not finite): the motion is too large to analyse"
+        ))
+    };
+    for (k, c) in an.cells.iter().enumerate() {
+        let mut v = vec![c.area, c.centroid.x, c.centroid.y];
+        if an.motion {
+            v.extend(c.l.iter().copied());
+            v.extend([c.material_rotation, c.corner_rotation]);
+        }
+        if an.deformation {
+            v.extend([c.d_ratio, c.slip[0], c.slip[1]]);
+        }
+        if !v.iter().all(|x| x.is_finite()) {
+            return bad("cell", k);
+        }
+    }
+    for (k, u) in an.displacement.iter().enumerate() {
+        if !(u.x.is_finite() && u.y.is_finite() && an.rotation[k].is_finite()) {
+            return bad("particle", k);
+        }
     }
     Ok(())
 }

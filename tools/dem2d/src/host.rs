@@ -248,6 +248,12 @@ pub fn analyse_frames(
                         "fitted to the velocities",
                     ),
                 };
+                if !l.iter().all(|v| v.is_finite()) {
+                    return Err(format!(
+                        "the box velocity gradient {how} overflows: velocities up to {:.3e} are too large to analyse",
+                        v.iter().map(|u| u.amax()).fold(0.0, Real::max)
+                    ));
+                }
                 let w = sa.omega.clone();
                 let mut an = analyse_motion(&sa, v.clone(), w, l, 0.0, o.beta, 0.1, 0.1)?;
                 an.velocities = true;

@@ -338,6 +338,18 @@ fn malformed_dumps_are_refused_with_file_line_and_field() {
     );
     let e = refused("trunc", &good[..good.len() / 2], &[]);
     assert!(e.contains("trunc.dump: line "), "{e}");
+    // Finite but so large that the analysis would overflow: refused, no
+    // NaN written.
+    let v = lattice(100, [1.0, 1.0], Some([1e-3, 0.0, 0.0, -1e-3]));
+    let mut lines: Vec<String> = v.lines().map(String::from).collect();
+    let mut row: Vec<&str> = lines[9].split(' ').collect();
+    row[6] = "1e308";
+    lines[9] = row.join(" ");
+    let e = refused("vast", &(lines.join("\n") + "\n"), &[]);
+    assert!(
+        e.contains("vast.dump") && e.contains("too large to analyse"),
+        "{e}"
+    );
 }
 
 #[test]
