@@ -8,7 +8,7 @@
 //! any point removes the staging folder, so no empty or half-written
 //! output folder is left, and the error names the file.
 
-use crate::host::{self, HostOptions};
+use crate::host::{self, HostOptions, MinForce};
 use crate::output;
 use crate::snapshot::Analysis;
 use dem2d::geom::Mat2;
@@ -17,11 +17,14 @@ use std::path::{Path, PathBuf};
 
 /// The command's help.
 pub const HELP: &str = "usage: dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG]
-                     [--cell-gradient L11,L12,L21,L22] [--force] [--quiet]
+                     [--cell-gradient L11,L12,L21,L22] [--contacts FILE]
+                     [--contact-columns ID1,ID2[,FORCE]] [--min-force F|mean]
+                     [--force] [--quiet]
   The void cells of a LAMMPS or LIGGGHTS text dump (dump custom: columns id,
   x y (or xu yu, xs ys, xsu ysu), radius or diameter; vx vy and omegaz
   optional; an orthogonal box, periodic (pp pp) or not). Contacts are the
-  overlapping disk pairs. The motion is:
+  overlapping disk pairs (the overlap standing for the force), or those
+  listed with --contacts. The motion is:
     two frames (the first and last of DUMP, or the first of DUMP and of
       DUMP2): the displacements between them, matched by atom id;
     one frame with vx vy: the velocities, with the box's velocity gradient
@@ -41,6 +44,19 @@ options:
   --cell-gradient L11,L12,L21,L22
                    the periodic box's velocity gradient (1/time) for a
                    single frame's velocities, instead of the fit
+  --contacts FILE  the contacts of the (first) frame instead of the overlaps:
+                   a LAMMPS dump local (compute property/local patom1
+                   patom2 and compute pair/local force; the frame at the
+                   dump's timestep) or LIGGGHTS pair/gran/local dump, or a
+                   CSV file; columns id1 id2 (or patom1 patom2), optional
+                   fn (or force) and sx sy (image shift of the second atom;
+                   else the nearest image)
+  --contact-columns ID1,ID2[,FORCE]
+                   the names of the id and force columns of FILE
+  --min-force F|mean
+                   contacts bear load when their normal force exceeds F
+                   (default 0), or the mean positive force (the strong
+                   network); with overlaps F is an overlap (length)
   --force          write into an existing non-empty folder
   --quiet          print nothing on success
   -h, --help       this text";
@@ -52,6 +68,9 @@ pub fn main(args: &[String]) -> Result<(), String> {
     let mut out: Option<PathBuf> = None;
     let mut beta = 52.0;
     let mut cell_gradient = None;
+    let mut contacts: Option<PathBuf> = None;
+    let mut columns: Option<Vec<String>> = None;
+    let mut min_force = MinForce::Above(0.0);
     let mut files: Vec<PathBuf> = Vec::new();
     let value = |v: Option<&String>, opt: &str, what: &str| -> Result<String, String> {
         match v {
@@ -91,6 +110,32 @@ pub fn main(args: &[String]) -> Result<(), String> {
                     ))?;
                 cell_gradient = Some(Mat2::new(l[0], l[1], l[2], l[3]));
             }
+            "--contacts" => contacts = Some(value(it.next(), "--contacts", "a file")?.into()),
+            "--contact-columns" => {
+                let v = value(it.next(), "--contact-columns", "ID1,ID2[,FORCE]")?;
+                let c: Vec<String> = v.split(',').map(|t| t.trim().to_string()).collect();
+                if !(2..=3).contains(&c.len()) || c.iter().any(String::is_empty) {
+                    return Err(format!(
+                        "analyse: --contact-columns {v}: the two atom id columns and optionally the force column, comma-separated"
+                    ));
+                }
+                columns = Some(c);
+            }
+            "--min-force" => {
+                let v = value(it.next(), "--min-force", "a force or 'mean'")?;
+                min_force = if v == "mean" {
+                    MinForce::Mean
+                } else {
+                    MinForce::Above(
+                        v.parse::<f64>()
+                            .ok()
+                            .filter(|f| f.is_finite() && *f >= 0.0)
+                            .ok_or(format!(
+                                "analyse: --min-force {v}: a finite force >= 0, or 'mean'"
+                            ))?,
+                    )
+                };
+            }
             s if s.starts_with('-') && s.len() > 1 => {
                 return Err(format!(
                     "analyse: unknown option {s} (see dem2d analyse --help)"
@@ -114,13 +159,54 @@ pub fn main(args: &[String]) -> Result<(), String> {
                 .into(),
         );
     }
+    if columns.is_some() && contacts.is_none() {
+        return Err("analyse: --contact-columns names the columns of --contacts FILE".into());
+    }
+    let contacts = match &contacts {
+        None => None,
+        Some(p) => {
+            let t = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let mut list = crate::contacts::parse(&t, a.timestep, columns.as_deref())
+                .map_err(|e| format!("{}: {e}", p.display()))?;
+            list.source = p.display().to_string();
+            Some(list)
+        }
+    };
+    let given = contacts
+        .as_ref()
+        .map(|c| (c.rows.len(), c.forces, c.source.clone()));
     let opts = HostOptions {
         beta,
         cell_gradient,
+        contacts,
+        min_force,
     };
-    let (an, label) = host::analyse_frames(&a, b.as_ref(), &opts)
+    let (mut an, label) = host::analyse_frames(&a, b.as_ref(), &opts)
         .map_err(|e| format!("{}: {e}", files[0].display()))?;
-    let mut an = an;
+    match given {
+        Some((n, forces, source)) => an.notes.push(format!(
+            "contacts: the {n} listed in {source}{}",
+            if forces {
+                ""
+            } else {
+                " (no force column: each bears the force 1)"
+            }
+        )),
+        None => an.notes.push(
+            "contacts: the overlapping disk pairs, the overlap standing for the force".into(),
+        ),
+    }
+    if an.start.min_force > 0.0 {
+        an.notes.push(format!(
+            "load-bearing contacts: normal force above {:e}{}",
+            an.start.min_force,
+            if opts.min_force == MinForce::Mean {
+                " (the mean of the positive forces)"
+            } else {
+                ""
+            }
+        ));
+    }
     finite(&an).map_err(|e| format!("{}: {e}", files[0].display()))?;
     let undefined: Vec<String> = an
         .fabric

@@ -1,4 +1,5 @@
-//! A small fuzz campaign over the dump reader, run by `cargo test`:
+//! A small fuzz campaign over the dump and contact readers, run by `cargo
+//! test`:
 //! well-formed dumps mutated at random (fixed generator state, so every run
 //! tries the same inputs) by truncation, deleted, repeated and swapped
 //! lines, tokens replaced by non-numbers, NaN, infinities, negative and
@@ -6,6 +7,7 @@
 //! satisfy the reader's promises or an error that names the line, without
 //! a panic and without an allocation out of proportion to the input.
 
+use crate::contacts::{self, tests::LOCAL};
 use crate::dump::{parse, tests::TWO};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -210,5 +212,55 @@ fn the_dump_reader_refuses_malformed_dumps_clearly() {
     }
     eprintln!("dump reader fuzz: {tried} inputs tried, {accepted} accepted, the rest refused with their line");
     assert_eq!(tried, 6000);
+    assert!(accepted > 0 && accepted < tried);
+}
+
+/// `f` on `text` under the allocation measure: its result, or a failure
+/// naming the input.
+fn measured<T>(text: &str, f: impl FnOnce() -> T + std::panic::UnwindSafe) -> T {
+    ARMED.with(|a| a.set(true));
+    LARGEST.with(|l| l.set(0));
+    let out = std::panic::catch_unwind(f);
+    ARMED.with(|a| a.set(false));
+    let largest = LARGEST.with(|l| l.get());
+    let out = out.unwrap_or_else(|_| panic!("the reader panicked on:\n{text}"));
+    assert!(
+        largest <= 64 * text.len() + 65536,
+        "an allocation of {largest} bytes for {} bytes of input:\n{text}",
+        text.len()
+    );
+    out
+}
+
+#[test]
+fn the_contact_reader_refuses_malformed_lists_clearly() {
+    let mut csv = String::from("id1,id2,fn,sx,sy\n");
+    for i in 0..30 {
+        csv += &format!("{},{},{}.5,0,{}\n", i + 1, i + 2, i % 4, i % 3 - 1);
+    }
+    let bases = [LOCAL.to_string(), csv];
+    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    let (mut tried, mut accepted) = (0usize, 0usize);
+    for round in 0..6000 {
+        let text = mutate(&mut rng, &bases[round % bases.len()]);
+        tried += 1;
+        let out = measured(&text, || contacts::parse(&text, 10, None));
+        match out {
+            Ok(list) => {
+                accepted += 1;
+                for r in &list.rows {
+                    assert!(r.force.is_finite() && r.ids[0] != r.ids[1], "{text}");
+                }
+            }
+            Err(e) => {
+                assert!(
+                    e.starts_with("line ") || e.starts_with("no "),
+                    "an error without its line: {e}\n{text}"
+                );
+                assert!(e.len() < 400, "a long message: {e}");
+            }
+        }
+    }
+    eprintln!("contact reader fuzz: {tried} inputs tried, {accepted} accepted, the rest refused with their line");
     assert!(accepted > 0 && accepted < tried);
 }

@@ -18,6 +18,7 @@
 //!   gradient given with `--cell-gradient`; spins from `omegaz`;
 //! - for a single frame without velocities, none: the structure only.
 
+use crate::contacts::ContactList;
 use crate::dump::{self, Frame};
 use crate::snapshot::{analyse_motion, analyse_structure, displacements, Analysis, State};
 use dem2d::cell::Cell;
@@ -35,6 +36,20 @@ pub struct HostOptions {
     /// The periodic box's velocity gradient for a single frame's
     /// velocities, instead of the fit.
     pub cell_gradient: Option<Mat2>,
+    /// The contacts, instead of the overlaps.
+    pub contacts: Option<ContactList>,
+    /// The load-bearing threshold on the normal force.
+    pub min_force: MinForce,
+}
+
+/// Which contacts bear load.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MinForce {
+    /// Those whose normal force exceeds this.
+    Above(Real),
+    /// Those whose normal force exceeds the mean of the positive ones (the
+    /// strong-force network).
+    Mean,
 }
 
 /// Positions wrapped into a periodic box, `lo + h [0, 1)`; rows already in
@@ -66,13 +81,104 @@ fn wrapped(f: &Frame, periodic: bool) -> Vec<Vec2> {
         .collect()
 }
 
-/// The state of a frame with its contacts, in the frame's row order.
-fn state_of(f: &Frame) -> Result<State, String> {
+/// The state of a frame with its contacts (the listed ones, or the
+/// overlaps), in the frame's row order.
+fn state_of(f: &Frame, o: &HostOptions) -> Result<State, String> {
+    let mut s = match &o.contacts {
+        Some(list) => listed(f, list)?,
+        None => detected(f)?,
+    };
+    let forces: Vec<Real> = s
+        .contacts
+        .iter()
+        .map(|c| c.2[0])
+        .filter(|f| *f > 0.0)
+        .collect();
+    s.min_force = match o.min_force {
+        MinForce::Above(t) => t,
+        MinForce::Mean => forces.iter().sum::<Real>() / forces.len().max(1) as Real,
+    };
+    Ok(s)
+}
+
+/// The state of a frame with the contacts of `list`.
+fn listed(f: &Frame, list: &ContactList) -> Result<State, String> {
     let n = f.x.len();
     if n == 0 {
         return Err(format!("the frame at line {} has no atoms", f.line));
     }
+    let periodic = box_periodic(f)?;
     let h = f.h();
+    let x = wrapped(f, periodic);
+    let hinv = h.try_inverse().ok_or("degenerate box")?;
+    let index: HashMap<u64, usize> = f.id.iter().enumerate().map(|(k, id)| (*id, k)).collect();
+    let image = |k: usize| {
+        let m = hinv * (f.x[k] - x[k]);
+        [m.x.round() as i32, m.y.round() as i32]
+    };
+    let mut contacts = Vec::new();
+    for r in &list.rows {
+        let at = |id: u64| {
+            index.get(&id).copied().ok_or(format!(
+                "{}: line {}: atom {id} is not in the frame at line {} of the dump",
+                list.source, r.line, f.line
+            ))
+        };
+        let (a, b) = (at(r.ids[0])?, at(r.ids[1])?);
+        let shift = match (r.shift, periodic) {
+            (Some(s), true) => {
+                // Listed against the dumped positions; these may have been
+                // wrapped.
+                let (ma, mb) = (image(a), image(b));
+                [s[0] + mb[0] - ma[0], s[1] + mb[1] - ma[1]]
+            }
+            (Some(s), false) if s != [0, 0] => {
+                return Err(format!(
+                    "{}: line {}: an image shift in a box that is not periodic",
+                    list.source, r.line
+                ))
+            }
+            (None, true) => {
+                let m = hinv * (x[b] - x[a]);
+                [-(m.x.round() as i32), -(m.y.round() as i32)]
+            }
+            _ => [0, 0],
+        };
+        let branch = x[b] + h * dem2d::geom::Vec2::new(shift[0] as Real, shift[1] as Real) - x[a];
+        let reach = f.radius[a] + f.radius[b];
+        if branch.norm() > 1.5 * reach || !branch.norm().is_finite() {
+            return Err(format!(
+                "{}: line {}: atoms {} and {} are {:.4e} apart, more than 1.5 times their \
+                 radii's sum {reach:.4e}: not a contact (are the id columns right?)",
+                list.source,
+                r.line,
+                r.ids[0],
+                r.ids[1],
+                branch.norm()
+            ));
+        }
+        contacts.push(([a as u32, b as u32], shift, [r.force, 0.0]));
+    }
+    Ok(State {
+        strain: 0.0,
+        h,
+        origin: f.lo,
+        periodic,
+        ids: f.id.clone(),
+        x,
+        r: f.radius.clone(),
+        angle: vec![0.0; n],
+        velocities: f.v.is_some(),
+        v: f.v.clone().unwrap_or_else(|| vec![Vec2::zeros(); n]),
+        omega: f.omega.clone().unwrap_or_else(|| vec![0.0; n]),
+        contacts,
+        min_force: 0.0,
+    })
+}
+
+/// Whether the frame's box is periodic (in both directions; one only is
+/// refused).
+fn box_periodic(f: &Frame) -> Result<bool, String> {
     if f.periodic[0] != f.periodic[1] {
         return Err(format!(
             "the box of the frame at line {} is periodic in one direction only; only boxes \
@@ -80,7 +186,17 @@ fn state_of(f: &Frame) -> Result<State, String> {
             f.line
         ));
     }
-    let periodic = f.periodic[0];
+    Ok(f.periodic[0])
+}
+
+/// The state of a frame with its overlaps as contacts.
+fn detected(f: &Frame) -> Result<State, String> {
+    let n = f.x.len();
+    if n == 0 {
+        return Err(format!("the frame at line {} has no atoms", f.line));
+    }
+    let h = f.h();
+    let periodic = box_periodic(f)?;
     let x = wrapped(f, periodic);
     let cell = if periodic {
         Cell {
@@ -188,7 +304,7 @@ pub fn analyse_frames(
     b: Option<&Frame>,
     o: &HostOptions,
 ) -> Result<(Analysis, String), String> {
-    let sa = state_of(a)?;
+    let sa = state_of(a, o)?;
     match b {
         Some(b) => {
             if b.id.len() != a.id.len() {

@@ -9,6 +9,7 @@
 mod analyse;
 mod charts;
 mod checkpoint;
+mod contacts;
 mod correlation;
 mod dump;
 #[cfg(test)]

@@ -35,6 +35,8 @@ pub struct State {
     pub omega: Vec<Real>,
     /// Contacts with a normal force: ids, image shift, `[fn, ft]`.
     pub contacts: Vec<([u32; 2], [i32; 2], [Real; 2])>,
+    /// A contact bears load when its normal force exceeds this.
+    pub min_force: Real,
 }
 
 impl State {
@@ -55,6 +57,7 @@ impl State {
             velocities: true,
             omega: vec![0.0; n],
             contacts: Vec::new(),
+            min_force: 0.0,
         };
         for (k, &id) in ids.iter().enumerate() {
             let i = id as usize;
@@ -224,9 +227,10 @@ pub fn explain(e: dem2d::status::Status) -> String {
         S::EmptyGraph => "no load-bearing network (EmptyGraph): once the disks with fewer than \
              two contacts are removed, repeatedly, nothing is left, or on a periodic box the \
              network does not wrap around in both directions. This is a gas or a loose \
-             packing, not a jammed one; contacts are the overlapping disk pairs, so check that \
-             the radius (or diameter) column is the contact radius, and analyse a frame of the \
-             packing under load"
+             packing, not a jammed one. The contacts are the overlapping disk pairs (or those \
+             of --contacts) whose force exceeds --min-force (default 0): check that the radius \
+             (or diameter) column is the contact radius, lower --min-force, or analyse a frame \
+             of the packing under load"
             .into(),
         S::NonPlanarGraph => "branch vectors cross (NonPlanarGraph): overlaps this large \
              (a disk overlapping beyond its neighbours) do not make a planar contact network; \
@@ -282,6 +286,7 @@ fn analyse_with(
             fastest_fraction: fast,
             ..StructureOptions::default()
         },
+        force_threshold: a.min_force,
         ..Options::default()
     };
     let mut ws = Workspace::new(voidcell::workspace_size(n, pairs.len()));

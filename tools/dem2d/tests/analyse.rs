@@ -410,3 +410,113 @@ fn a_failed_write_names_the_file_and_leaves_no_staging_folder() {
     assert_eq!(names.len(), 2, "{names:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn listed_contacts_replace_the_overlaps_and_a_force_threshold_thins_them() {
+    let dir = tmp("contacts");
+    let text = lattice(100, [1.0, 1.0], None);
+    let dump = dir.join("one.dump");
+    std::fs::write(&dump, &text).unwrap();
+    // The overlapping pairs by the nearest image, with forces 1, 2 and 3
+    // in turn.
+    let p: Vec<Vec<f64>> = text
+        .lines()
+        .skip(9)
+        .map(|l| l.split(' ').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let (w, h) = (M as f64, N as f64 * 3f64.sqrt() / 2.0);
+    let (mut csv, mut local) = (String::from("id1,id2,fn\n"), Vec::new());
+    for a in 0..p.len() {
+        for b in a + 1..p.len() {
+            let (mut dx, mut dy) = (p[b][2] - p[a][2], p[b][3] - p[a][3]);
+            dx -= w * (dx / w).round();
+            dy -= h * (dy / h).round();
+            if dx.hypot(dy) < p[a][5] + p[b][5] {
+                let f = 1 + local.len() % 3;
+                csv += &format!("{},{},{f}\n", p[a][0], p[b][0]);
+                local.push(format!("{} {} {f}", p[a][0], p[b][0]));
+            }
+        }
+    }
+    assert_eq!(local.len(), 3 * M * N);
+    let list = dir.join("c.csv");
+    std::fs::write(&list, &csv).unwrap();
+    let out = dir.join("all");
+    let o = analyse(&[
+        dump.to_str().unwrap(),
+        "--contacts",
+        list.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        summary.contains("432 contacts, 288 void cells"),
+        "{summary}"
+    );
+    assert!(summary.contains("the 432 listed in"), "{summary}");
+
+    // A LAMMPS dump local with its own column names and a force
+    // threshold: the contacts of force 2 and 3, two thirds of them.
+    let ldump = dir.join("pairs.local");
+    std::fs::write(
+        &ldump,
+        format!(
+            "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n{}\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ENTRIES c_p[1] c_p[2] c_f\n{}\n",
+            local.len(),
+            local.join("\n")
+        ),
+    )
+    .unwrap();
+    let strong = |min: &str, out: &str| {
+        let out = dir.join(out);
+        analyse(&[
+            dump.to_str().unwrap(),
+            "--contacts",
+            ldump.to_str().unwrap(),
+            "--contact-columns",
+            "c_p[1],c_p[2],c_f",
+            "--min-force",
+            min,
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let o = strong("1.5", "strong");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        summary.contains("288 contacts, 144 void cells"),
+        "{summary}"
+    );
+    assert!(summary.contains("normal force above 1.5e0"), "{summary}");
+    // Above the mean (2), a third of a lattice's contacts: no network,
+    // explained.
+    let o = strong("mean", "mean");
+    let e = stderr(&o);
+    assert!(
+        !o.status.success() && e.contains("EmptyGraph") && e.contains("--min-force"),
+        "{e}"
+    );
+    assert!(!dir.join("mean").exists());
+
+    // An atom the frame does not have: the contact file and its line.
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, csv.replacen("\n7,", "\n99999,", 1)).unwrap();
+    let out = dir.join("bad");
+    let o = analyse(&[
+        dump.to_str().unwrap(),
+        "--contacts",
+        bad.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success() && !out.exists());
+    assert!(
+        stderr(&o).contains("bad.csv: line 2: atom 99999 is not in the frame"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
