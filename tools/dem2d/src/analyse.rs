@@ -19,14 +19,15 @@ use std::path::{Path, PathBuf};
 pub const HELP: &str = "usage: dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG]
                      [--cell-gradient L11,L12,L21,L22] [--contacts FILE]
                      [--contact-columns ID1,ID2[,FORCE]] [--min-force F|mean]
-                     [--force] [--quiet]
+                     [--rotation-column NAME] [--force] [--quiet]
   The void cells of a LAMMPS or LIGGGHTS text dump (dump custom: columns id,
   x y (or xu yu, xs ys, xsu ysu), radius or diameter; vx vy and omegaz
   optional; an orthogonal box, periodic (pp pp) or not). Contacts are the
   overlapping disk pairs (the overlap standing for the force), or those
   listed with --contacts. The motion is:
     two frames (the first and last of DUMP, or the first of DUMP and of
-      DUMP2): the displacements between them, matched by atom id;
+      DUMP2): the displacements between them, matched by atom id, and the
+      rotations from a column of angles (theta, f_rot, f_rot[3]);
     one frame with vx vy: the velocities, with the box's velocity gradient
       fitted to them by least squares (v = c + L x), or given with
       --cell-gradient;
@@ -57,6 +58,9 @@ options:
                    contacts bear load when their normal force exceeds F
                    (default 0), or the mean positive force (the strong
                    network); with overlaps F is an overlap (length)
+  --rotation-column NAME
+                   the column of rotation angles about z (radians,
+                   accumulated) for the rotations between two frames
   --force          write into an existing non-empty folder
   --quiet          print nothing on success
   -h, --help       this text";
@@ -71,6 +75,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
     let mut contacts: Option<PathBuf> = None;
     let mut columns: Option<Vec<String>> = None;
     let mut min_force = MinForce::Above(0.0);
+    let mut angle: Option<String> = None;
     let mut files: Vec<PathBuf> = Vec::new();
     let value = |v: Option<&String>, opt: &str, what: &str| -> Result<String, String> {
         match v {
@@ -109,6 +114,9 @@ pub fn main(args: &[String]) -> Result<(), String> {
                         "analyse: --cell-gradient {v}: four finite numbers L11,L12,L21,L22 (1/time)"
                     ))?;
                 cell_gradient = Some(Mat2::new(l[0], l[1], l[2], l[3]));
+            }
+            "--rotation-column" => {
+                angle = Some(value(it.next(), "--rotation-column", "a column name")?)
             }
             "--contacts" => contacts = Some(value(it.next(), "--contacts", "a file")?.into()),
             "--contact-columns" => {
@@ -152,7 +160,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
     let dir = out.unwrap_or_else(|| PathBuf::from("dem2d-analysis"));
     check_output(&dir, force)?;
     let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-    let (a, b) = host::frames(&refs)?;
+    let (a, b) = host::frames(&refs, angle.as_deref())?;
     if cell_gradient.is_some() && (b.is_some() || a.v.is_none()) {
         return Err(
             "analyse: --cell-gradient is for a single frame's velocities (one frame with vx vy)"

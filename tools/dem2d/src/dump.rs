@@ -7,7 +7,10 @@
 //! spin about z (`omegaz`, or LIGGGHTS' `omega[3]`) are used when present.
 //! The box must be orthogonal (`ITEM: BOX BOUNDS` with two numbers per
 //! line); `pp` in the first two directions makes it periodic. The z
-//! coordinate is ignored (a monolayer or a `dimension 2` run). `ITEM: UNITS`
+//! coordinate is ignored (a monolayer or a `dimension 2` run). A column of
+//! rotation angles about z (radians, counter-clockwise, accumulated over
+//! the run: `theta`, `f_rot`, `f_rot[3]`, or one named by the caller) gives
+//! the rotations between two frames. `ITEM: UNITS`
 //! and `ITEM: TIME` lines before a frame's timestep are read and skipped
 //! (the time is kept).
 //!
@@ -44,6 +47,8 @@ pub struct Frame {
     pub v: Option<Vec<Vec2>>,
     /// Spins about z, when dumped.
     pub omega: Option<Vec<Real>>,
+    /// Rotation angles about z (radians), when dumped.
+    pub angle: Option<Vec<Real>>,
 }
 
 impl Frame {
@@ -126,11 +131,12 @@ struct Columns {
     diameter: bool,
     v: Option<(usize, usize)>,
     w: Option<usize>,
+    angle: Option<usize>,
     names: Vec<String>,
 }
 
 impl Columns {
-    fn parse(header: &str, ln: usize) -> Result<Columns, String> {
+    fn parse(header: &str, ln: usize, angle: Option<&str>) -> Result<Columns, String> {
         let names: Vec<String> = header.split_whitespace().map(String::from).collect();
         let col = |name: &str| names.iter().position(|c| c == name);
         let at = format!("line {ln} (ITEM: ATOMS)");
@@ -169,13 +175,24 @@ impl Columns {
             diameter,
             v: col("vx").zip(col("vy")),
             w: col("omegaz").or(col("omega[3]")),
+            angle: match angle {
+                Some(a) => Some(col(a).ok_or(format!("{at}: no rotation column '{a}'"))?),
+                None => ["theta", "f_rot", "f_rot[3]"].iter().find_map(|c| col(c)),
+            },
             names,
         })
     }
 }
 
 /// Parses every frame of a dump file's text.
+#[cfg(test)]
 pub fn parse(text: &str) -> Result<Vec<Frame>, String> {
+    parse_with(text, None)
+}
+
+/// Parses every frame of a dump file's text, the rotation angles from the
+/// column `angle` (else from `theta`, `f_rot` or `f_rot[3]` when present).
+pub fn parse_with(text: &str, angle: Option<&str>) -> Result<Vec<Frame>, String> {
     let mut lines = Lines {
         it: text.lines().enumerate().peekable(),
         last: 0,
@@ -186,7 +203,7 @@ pub fn parse(text: &str) -> Result<Vec<Frame>, String> {
             lines.next();
             continue;
         }
-        frames.push(frame(&mut lines)?);
+        frames.push(frame(&mut lines, angle)?);
     }
     if frames.is_empty() {
         return Err("no frames in the dump (no 'ITEM: TIMESTEP' line)".into());
@@ -196,7 +213,7 @@ pub fn parse(text: &str) -> Result<Vec<Frame>, String> {
 
 /// One frame, from its first line (`ITEM: UNITS`, `ITEM: TIME` or `ITEM:
 /// TIMESTEP`) to its last atom row.
-fn frame(lines: &mut Lines) -> Result<Frame, String> {
+fn frame(lines: &mut Lines, angle: Option<&str>) -> Result<Frame, String> {
     let mut time = None;
     let (start, timestep) = loop {
         let (ln, l) = lines.need("'ITEM: TIMESTEP'")?;
@@ -235,7 +252,7 @@ fn frame(lines: &mut Lines) -> Result<Frame, String> {
             }
             bounds = Some(box_bounds(lines, rest, ln)?);
         } else if let Some(rest) = l.strip_prefix("ITEM: ATOMS") {
-            break (ln, Columns::parse(rest, ln)?);
+            break (ln, Columns::parse(rest, ln, angle)?);
         } else {
             return Err(format!(
                 "line {ln}: expected 'ITEM: NUMBER OF ATOMS', 'ITEM: BOX BOUNDS' or 'ITEM: ATOMS', found {}",
@@ -262,6 +279,7 @@ fn frame(lines: &mut Lines) -> Result<Frame, String> {
         radius: Vec::new(),
         v: cols.v.map(|_| Vec::new()),
         omega: cols.w.map(|_| Vec::new()),
+        angle: cols.angle.map(|_| Vec::new()),
     };
     let mut seen: HashMap<u64, usize> = HashMap::new();
     let name = |c: usize| format!("column {} '{}'", c + 1, cols.names[c]);
@@ -321,6 +339,9 @@ fn frame(lines: &mut Lines) -> Result<Frame, String> {
         }
         if let (Some(w), Some(c)) = (f.omega.as_mut(), cols.w) {
             w.push(get(c)?);
+        }
+        if let (Some(t), Some(c)) = (f.angle.as_mut(), cols.angle) {
+            t.push(get(c)?);
         }
     }
     if let Some(l) = lines.peek() {

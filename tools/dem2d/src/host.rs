@@ -262,14 +262,16 @@ fn detected(f: &Frame) -> Result<State, String> {
     Ok(s)
 }
 
-/// Reads the frames of a dump file, the errors naming it.
-pub fn read(p: &Path) -> Result<Vec<Frame>, String> {
+/// Reads the frames of a dump file, the errors naming it; `angle` names
+/// the rotation column.
+pub fn read(p: &Path, angle: Option<&str>) -> Result<Vec<Frame>, String> {
     let t = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-    dump::parse(&t).map_err(|e| format!("{}: {e}", p.display()))
+    dump::parse_with(&t, angle).map_err(|e| format!("{}: {e}", p.display()))
 }
 
 /// Reads the frames to compare from one or two files.
-pub fn frames(files: &[&Path]) -> Result<(Frame, Option<Frame>), String> {
+pub fn frames(files: &[&Path], angle: Option<&str>) -> Result<(Frame, Option<Frame>), String> {
+    let read = |p: &Path| read(p, angle);
     match files {
         [one] => {
             let mut fr = read(one)?;
@@ -339,11 +341,25 @@ pub fn analyse_frames(
                 *x -= a.lo;
             }
             let (disp, _, gradient) = displacements(&s0, &sb)?;
-            let rot = vec![0.0; disp.len()];
+            let rot = match (&a.angle, &b.angle) {
+                (Some(ta), Some(tb)) => {
+                    a.id.iter()
+                        .zip(ta)
+                        .map(|(id, t)| tb[index[id]] - t)
+                        .collect()
+                }
+                _ => vec![0.0; disp.len()],
+            };
+            let rotations = a.angle.is_some() && b.angle.is_some();
             let mut an = analyse_motion(&sa, disp, rot, gradient, 0.0, o.beta, 0.1, 0.1)?;
-            an.rotations = false;
-            an.notes
-                .push("rotations are not in a position dump: left out".into());
+            an.rotations = rotations;
+            if !rotations {
+                an.notes.push(
+                    "no rotation angle column (theta, f_rot or --rotation-column) in both frames: \
+                     rotations left out"
+                        .into(),
+                );
+            }
             let label = format!(
                 "displacements from timestep {} to {}",
                 a.timestep, b.timestep

@@ -250,10 +250,7 @@ fn two_frames_give_the_imposed_deformation_in_a_box_off_the_origin() {
     every_cell_has(&out, [e[0], 0.0, 0.0, e[1]], 1e-12);
     let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
     assert!(summary.contains("from timestep 100 to 200"), "{summary}");
-    assert!(
-        summary.contains("rotations are not in a position dump"),
-        "{summary}"
-    );
+    assert!(summary.contains("no rotation angle column"), "{summary}");
     assert!(!out.join("rotation.svg").exists());
     assert!(out.join("slip_plus.svg").exists());
 
@@ -515,6 +512,58 @@ fn listed_contacts_replace_the_overlaps_and_a_force_threshold_thins_them() {
     assert!(!o.status.success() && !out.exists());
     assert!(
         stderr(&o).contains("bad.csv: line 2: atom 99999 is not in the frame"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `text` (one frame) with a `theta` column: `theta(k)` for row `k`.
+fn with_theta(text: &str, theta: impl Fn(usize) -> f64) -> String {
+    let mut out = String::new();
+    for (k, l) in text.lines().enumerate() {
+        out += l;
+        if l.starts_with("ITEM: ATOMS") {
+            out += " theta";
+        } else if k >= 9 {
+            out += &format!(" {:?}", theta(k - 9));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn two_frames_with_rotation_angles_give_the_rotations() {
+    let dir = tmp("rotations");
+    let a = with_theta(&lattice(100, [1.0, 1.0], None), |k| 0.5 * k as f64);
+    let b = with_theta(&lattice(200, [1.001, 0.999], None), |k| {
+        0.5 * k as f64 + if k % 2 == 0 { 1e-3 } else { -2e-3 }
+    });
+    let dump = dir.join("run.dump");
+    std::fs::write(&dump, a + &b).unwrap();
+    let out = dir.join("out");
+    let o = analyse(&[dump.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, parts) = csv(&out.join("particles.csv"));
+    for (k, p) in parts.iter().enumerate() {
+        let want = if k % 2 == 0 { 1e-3 } else { -2e-3 };
+        assert!((p["rotation"] - want).abs() < 1e-12, "{p:?}");
+    }
+    let (ch, _) = csv(&out.join("cells.csv"));
+    assert!(ch.contains(&"corner_rotation".to_string()));
+    assert!(out.join("rotation.svg").exists());
+    // A named column that is not there.
+    let o = analyse(&[
+        dump.to_str().unwrap(),
+        "--out",
+        dir.join("none").to_str().unwrap(),
+        "--rotation-column",
+        "c_orient",
+    ]);
+    assert!(
+        !o.status.success()
+            && stderr(&o).contains("line 9 (ITEM: ATOMS): no rotation column 'c_orient'"),
         "{}",
         stderr(&o)
     );
