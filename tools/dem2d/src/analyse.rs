@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 pub const HELP: &str = "usage: dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG]
                      [--cell-gradient L11,L12,L21,L22] [--contacts FILE]
                      [--contact-columns ID1,ID2[,FORCE]] [--min-force F|mean]
-                     [--rotation-column NAME] [--force] [--quiet]
+                     [--rotation-column NAME] [--every K] [--force] [--quiet]
   The void cells of a LAMMPS or LIGGGHTS text dump (dump custom: columns id,
   x y (or xu yu, xs ys, xsu ysu), radius or diameter; vx vy and omegaz
   optional; an orthogonal box, periodic (pp pp) or not). Contacts are the
@@ -61,6 +61,9 @@ options:
   --rotation-column NAME
                    the column of rotation angles about z (radians,
                    accumulated) for the rotations between two frames
+  --every K        a time series: frames 0 and K, K and 2K, ... of DUMP, one
+                   row each in DIR/series.csv (counts, box and mean
+                   gradients, structure and fabric values), and summary.txt
   --force          write into an existing non-empty folder
   --quiet          print nothing on success
   -h, --help       this text";
@@ -76,6 +79,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
     let mut columns: Option<Vec<String>> = None;
     let mut min_force = MinForce::Above(0.0);
     let mut angle: Option<String> = None;
+    let mut every: Option<usize> = None;
     let mut files: Vec<PathBuf> = Vec::new();
     let value = |v: Option<&String>, opt: &str, what: &str| -> Result<String, String> {
         match v {
@@ -114,6 +118,15 @@ pub fn main(args: &[String]) -> Result<(), String> {
                         "analyse: --cell-gradient {v}: four finite numbers L11,L12,L21,L22 (1/time)"
                     ))?;
                 cell_gradient = Some(Mat2::new(l[0], l[1], l[2], l[3]));
+            }
+            "--every" => {
+                let v = value(it.next(), "--every", "a frame count")?;
+                every = Some(
+                    v.parse()
+                        .ok()
+                        .filter(|k: &usize| *k > 0)
+                        .ok_or(format!("analyse: --every {v}: a positive number of frames"))?,
+                );
             }
             "--rotation-column" => {
                 angle = Some(value(it.next(), "--rotation-column", "a column name")?)
@@ -159,6 +172,21 @@ pub fn main(args: &[String]) -> Result<(), String> {
     }
     let dir = out.unwrap_or_else(|| PathBuf::from("dem2d-analysis"));
     check_output(&dir, force)?;
+    if let Some(k) = every {
+        if files.len() != 1 || contacts.is_some() || cell_gradient.is_some() {
+            return Err(
+                "analyse: --every analyses the frames of one dump, with contacts from the overlaps (no DUMP2, --contacts or --cell-gradient)"
+                    .into(),
+            );
+        }
+        let opts = HostOptions {
+            beta,
+            cell_gradient: None,
+            contacts: None,
+            min_force,
+        };
+        return series(&files[0], k, angle.as_deref(), &opts, &dir, quiet);
+    }
     let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
     let (a, b) = host::frames(&refs, angle.as_deref())?;
     if cell_gradient.is_some() && (b.is_some() || a.v.is_none()) {
@@ -236,6 +264,165 @@ pub fn main(args: &[String]) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// `--every K`: frames 0 and K, K and 2K, ... of `file`, one row each in
+/// `series.csv`; a pair whose analysis fails is listed in `summary.txt`.
+fn series(
+    file: &Path,
+    k: usize,
+    angle: Option<&str>,
+    opts: &HostOptions,
+    dir: &Path,
+    quiet: bool,
+) -> Result<(), String> {
+    let frames = host::read(file, angle)?;
+    if frames.len() <= k {
+        return Err(format!(
+            "{}: --every {k} needs more than {k} frames; the dump has {}",
+            file.display(),
+            frames.len()
+        ));
+    }
+    // Per pair: the fixed columns, then the named values.
+    type Row = (Vec<String>, Vec<(String, f64)>);
+    let mut rows: Vec<Row> = Vec::new();
+    let mut names: Vec<String> = Vec::new();
+    let mut summary = String::new();
+    let mut failed = 0;
+    for i in (0..frames.len() - k).step_by(k) {
+        let (a, b) = (&frames[i], &frames[i + k]);
+        let span = format!("timesteps {} to {}", a.timestep, b.timestep);
+        let an = host::analyse_frames(a, Some(b), opts).and_then(|(an, _)| {
+            finite(&an)?;
+            Ok(an)
+        });
+        let an = match an {
+            Ok(an) => an,
+            Err(e) => {
+                failed += 1;
+                let _ = writeln!(summary, "{span}: not analysed: {e}");
+                continue;
+            }
+        };
+        let [nodes, edges, cells, rattlers] = an.counts;
+        let (l, c) = (an.mean_gradient, an.cell_gradient);
+        let time = |f: &crate::dump::Frame| f.time.map_or(String::new(), |t| format!("{t:e}"));
+        let fixed = vec![
+            a.timestep.to_string(),
+            b.timestep.to_string(),
+            time(a),
+            time(b),
+            a.id.len().to_string(),
+            nodes.to_string(),
+            rattlers.to_string(),
+            edges.to_string(),
+            cells.to_string(),
+            format!("{:e}", c[(0, 0)]),
+            format!("{:e}", c[(0, 1)]),
+            format!("{:e}", c[(1, 0)]),
+            format!("{:e}", c[(1, 1)]),
+            format!("{:e}", l[(0, 0)]),
+            format!("{:e}", l[(0, 1)]),
+            format!("{:e}", l[(1, 0)]),
+            format!("{:e}", l[(1, 1)]),
+            (an.deformation as u8).to_string(),
+        ];
+        let named: Vec<(String, f64)> = an
+            .structures
+            .iter()
+            .chain(&an.fabric)
+            .filter(|(_, v)| v.is_finite())
+            .cloned()
+            .collect();
+        for (n, _) in &named {
+            if !names.contains(n) {
+                names.push(n.clone());
+            }
+        }
+        let _ = writeln!(
+            summary,
+            "{span}: {nodes} load-bearing ({rattlers} rattlers), {edges} contacts, {cells} void cells, mean gradient [[{:.4e}, {:.4e}], [{:.4e}, {:.4e}]]",
+            l[(0, 0)],
+            l[(0, 1)],
+            l[(1, 0)],
+            l[(1, 1)]
+        );
+        rows.push((fixed, named));
+    }
+    if rows.is_empty() {
+        return Err(format!(
+            "{}: no pair of frames could be analysed:\n{summary}",
+            file.display()
+        ));
+    }
+    let mut csv = SERIES_COLUMNS.join(",");
+    for n in &names {
+        csv.push(',');
+        csv.push_str(n);
+    }
+    csv.push('\n');
+    for (fixed, named) in &rows {
+        csv.push_str(&fixed.join(","));
+        for n in &names {
+            csv.push(',');
+            if let Some((_, v)) = named.iter().find(|(m, _)| m == n) {
+                let _ = write!(csv, "{v:e}");
+            }
+        }
+        csv.push('\n');
+    }
+    let head = format!(
+        "{}: {} frames, {} pairs every {k} frames, {} analysed{}\n",
+        file.display(),
+        frames.len(),
+        rows.len() + failed,
+        rows.len(),
+        if failed > 0 {
+            format!(", {failed} not (below)")
+        } else {
+            String::new()
+        }
+    );
+    let summary = head + &summary;
+    staged(dir, |stage| {
+        for (n, text) in [("series.csv", &csv), ("summary.txt", &summary)] {
+            output::write_atomic(&stage.join(n), text).map_err(|e| {
+                e.replace(
+                    &stage.join(n).display().to_string(),
+                    &dir.join(n).display().to_string(),
+                )
+            })?;
+        }
+        Ok(vec!["series.csv", "summary.txt"])
+    })?;
+    if !quiet {
+        print!("{summary}");
+    }
+    Ok(())
+}
+
+/// The fixed columns of the `--every` time series (then the structure and
+/// fabric values under their names; an empty field where a pair has none).
+pub const SERIES_COLUMNS: &[&str] = &[
+    "timestep_start",
+    "timestep_end",
+    "time_start",
+    "time_end",
+    "particles",
+    "load_bearing",
+    "rattlers",
+    "contacts",
+    "cells",
+    "box_L11",
+    "box_L12",
+    "box_L21",
+    "box_L22",
+    "mean_L11",
+    "mean_L12",
+    "mean_L21",
+    "mean_L22",
+    "mean_deformation",
+];
 
 /// Refuses an analysis with a non-finite value in a written column (a
 /// motion so large that the gradients overflow), before anything is
@@ -366,6 +553,18 @@ fn write_all(
     beta: f64,
     summary: &str,
 ) -> Result<(), String> {
+    staged(dir, |stage| {
+        write_files(stage, dir, an, label, beta, summary)
+    })
+}
+
+/// Runs `fill` on a staging folder beside `dir`, which then becomes `dir`
+/// (or whose files, named by `fill`'s result, move into an existing
+/// `dir`); on failure nothing is left.
+fn staged(
+    dir: &Path,
+    fill: impl FnOnce(&Path) -> Result<Vec<&'static str>, String>,
+) -> Result<(), String> {
     let parent = match dir.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -383,7 +582,7 @@ fn write_all(
         keep: false,
     };
     std::fs::create_dir_all(&path).map_err(|e| format!("creating {}: {e}", dir.display()))?;
-    let names = write_files(&path, dir, an, label, beta, summary)?;
+    let names = fill(&path)?;
     // All written: the staging folder becomes the output folder, or its
     // files move into the existing one.
     if !dir.exists() {

@@ -569,3 +569,58 @@ fn two_frames_with_rotation_angles_give_the_rotations() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn every_k_frames_give_one_time_series() {
+    let dir = tmp("every");
+    // Four frames stretched by 1e-3 more each in x; the third a gas (its
+    // disks shrunk), so the pairs that start from it fail and are listed.
+    let frame = |i: usize| lattice(100 * i as u64, [1.0 + 1e-3 * i as f64, 1.0], None);
+    let gas = frame(2).replace(" 0 0.5005\n", " 0 0.2\n");
+    let dump = dir.join("run.dump");
+    std::fs::write(&dump, frame(0) + &frame(1) + &gas + &frame(3)).unwrap();
+    let out = dir.join("series");
+    let o = analyse(&[
+        dump.to_str().unwrap(),
+        "--every",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    // Pairs (0, 1) and (1, 2) start from packings; (2, 3) from the gas.
+    assert_eq!(rows.len(), 2, "{text}");
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    assert_eq!(
+        (rows[0][col("timestep_start")], rows[1][col("timestep_end")]),
+        ("0", "200")
+    );
+    let e0: f64 = rows[0][col("mean_L11")].parse().unwrap();
+    assert!((e0 - 1e-3).abs() < 1e-9, "{e0}");
+    assert_eq!(rows[0][col("cells")], "288");
+    assert!(head.contains(&"void_ratio_cells"));
+    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
+    assert!(
+        summary.contains("3 pairs every 1 frames, 2 analysed, 1 not"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("timesteps 200 to 300: not analysed") && summary.contains("EmptyGraph"),
+        "{summary}"
+    );
+    assert!(!out.join("cells.csv").exists());
+    let o = analyse(&[
+        dump.to_str().unwrap(),
+        "--every",
+        "4",
+        "--out",
+        dir.join("x").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success() && stderr(&o).contains("--every 4 needs more than 4 frames"));
+    assert!(!dir.join("x").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
