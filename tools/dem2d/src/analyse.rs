@@ -427,7 +427,7 @@ pub const SERIES_COLUMNS: &[&str] = &[
 /// Refuses an analysis with a non-finite value in a written column (a
 /// motion so large that the gradients overflow), before anything is
 /// written.
-fn finite(an: &Analysis) -> Result<(), String> {
+pub(crate) fn finite(an: &Analysis) -> Result<(), String> {
     let bad = |what: &str, k: usize| {
         Err(format!(
             "the analysis overflows ({what} {k} is not finite): the motion is too large to analyse"

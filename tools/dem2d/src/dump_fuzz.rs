@@ -1,14 +1,20 @@
-//! A small fuzz campaign over the dump and contact readers, run by `cargo
-//! test`:
-//! well-formed dumps mutated at random (fixed generator state, so every run
-//! tries the same inputs) by truncation, deleted, repeated and swapped
-//! lines, tokens replaced by non-numbers, NaN, infinities, negative and
-//! huge counts, and renamed columns. Every input must give frames that
-//! satisfy the reader's promises or an error that names the line, without
-//! a panic and without an allocation out of proportion to the input.
+//! Small fuzz campaigns run by `cargo test`, each from a fixed generator
+//! state (every run tries the same inputs):
+//! - the dump and the contact readers, on well-formed files mutated by
+//!   truncation, deleted, repeated and swapped lines, tokens replaced by
+//!   non-numbers, NaN, infinities, negative and huge counts, and renamed
+//!   columns: every input gives rows that keep the readers' promises or an
+//!   error that names the line, without a panic and without an allocation
+//!   out of proportion to the input;
+//! - the analysis of frames with tiny to huge radii and velocities, open
+//!   and periodic, one or two frames: a result whose written tables hold
+//!   no NaN or infinity (or that the command refuses as overflowing), or an
+//!   error, never a panic.
 
 use crate::contacts::{self, tests::LOCAL};
-use crate::dump::{parse, tests::TWO};
+use crate::dump::{parse, tests::TWO, Frame};
+use crate::host::{self, HostOptions, MinForce};
+use dem2d::geom::Vec2;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -263,4 +269,93 @@ fn the_contact_reader_refuses_malformed_lists_clearly() {
     }
     eprintln!("contact reader fuzz: {tried} inputs tried, {accepted} accepted, the rest refused with their line");
     assert!(accepted > 0 && accepted < tried);
+}
+
+/// A frame of `m x m` disks on a jittered triangular lattice in a box of
+/// `scale` per disk, radii times `grow`, velocities of size `speed`.
+fn random_frame(rng: &mut Rng, m: usize, grow: f64, speed: f64, periodic: bool) -> Frame {
+    let mut u = || (rng.next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+    let h = 3f64.sqrt() / 2.0;
+    let (mut x, mut r, mut v, mut w) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for j in 0..m {
+        for i in 0..m {
+            x.push(Vec2::new(
+                i as f64 + 0.5 * (j % 2) as f64 + 0.25 + 0.02 * u(),
+                (j as f64 + 0.5) * h + 0.02 * u(),
+            ));
+            r.push(0.5005 * grow * (1.0 + 0.05 * u()));
+            v.push(Vec2::new(speed * u(), speed * u()));
+            w.push(speed * u());
+        }
+    }
+    let n = x.len();
+    Frame {
+        timestep: 0,
+        time: None,
+        line: 1,
+        lo: Vec2::new(-1.0, 3.0),
+        hi: Vec2::new(-1.0 + m as f64, 3.0 + m as f64 * h),
+        periodic: [periodic; 2],
+        id: (0..n as u64).map(|k| 5 * k + 1).collect(),
+        x: x.iter().map(|p| p + Vec2::new(-1.0, 3.0)).collect(),
+        radius: r,
+        v: Some(v),
+        omega: Some(w),
+        angle: None,
+    }
+}
+
+#[test]
+fn the_analysis_of_odd_frames_never_panics_nor_writes_non_finite_values() {
+    let mut rng = Rng(0x0123_4567_89ab_cdef);
+    let (mut tried, mut analysed) = (0usize, 0usize);
+    let grows = [0.0001, 0.5, 0.99, 1.0, 1.01, 1.5, 3.0, 1e6];
+    let speeds = [0.0, 1e-300, 1e-3, 1.0, 1e150, 1e300, 1.7e308];
+    for round in 0..300 {
+        let m = 2 + rng.below(7);
+        let grow = grows[rng.below(grows.len())];
+        let speed = speeds[rng.below(speeds.len())];
+        let periodic = rng.below(3) > 0;
+        let mut a = random_frame(&mut rng, m, grow, speed, periodic);
+        if round % 5 == 0 {
+            a.v = None;
+        }
+        let b = (round % 3 == 0).then(|| {
+            let mut b = random_frame(&mut rng, m, grow, speed, periodic);
+            b.id.reverse();
+            b.x.reverse();
+            b
+        });
+        let opts = HostOptions {
+            beta: 52.0,
+            cell_gradient: None,
+            contacts: None,
+            min_force: MinForce::Above(0.0),
+        };
+        tried += 1;
+        let out = std::panic::catch_unwind(|| host::analyse_frames(&a, b.as_ref(), &opts))
+            .unwrap_or_else(|_| panic!("the analysis panicked: m {m}, grow {grow}, speed {speed}"));
+        match out {
+            Ok((an, _)) => {
+                if crate::analyse::finite(&an).is_ok() {
+                    analysed += 1;
+                    let written = [
+                        crate::output::cells_csv(&an),
+                        crate::output::particles_csv(&an),
+                        crate::output::cell_vertices_csv(&an),
+                    ];
+                    for t in &written {
+                        let l = t.to_lowercase();
+                        assert!(
+                            !l.contains("nan") && !l.contains("inf"),
+                            "m {m} grow {grow} speed {speed}"
+                        );
+                    }
+                }
+            }
+            Err(e) => assert!(!e.is_empty() && e.len() < 700, "{e}"),
+        }
+    }
+    eprintln!("analysis fuzz: {tried} frames tried, {analysed} analysed, the rest refused");
+    assert!(analysed > 0 && analysed < tried);
 }

@@ -222,12 +222,21 @@ fn detected(f: &Frame) -> Result<State, String> {
     let mut caps = Capacities::for_particles(n);
     caps.pairs = 8 * n + 64;
     let detect = |e: dem2d::status::Status| {
-        let hint = if e == dem2d::status::Status::CellTooSmall {
-            ": the periodic box must be wider than a few of the largest disks"
-        } else {
-            ""
+        use dem2d::status::Status as S;
+        let what = match e {
+            S::CellTooSmall => {
+                "the periodic box must be wider than a few of the largest disks".to_string()
+            }
+            S::DegenerateCell => "the box has no area in double precision".into(),
+            S::OverlapTooLarge => "two disks overlap by more than the smaller one's radius; \
+                 check the radius (or diameter) column"
+                .into(),
+            S::CapacityExceeded => "more than 8 neighbouring pairs per disk: disks this large \
+                 for their spacing are not a packing; check the radius (or diameter) column"
+                .into(),
+            _ => e.as_str().to_string(),
         };
-        format!("contact detection: {}{hint}", e.as_str())
+        format!("contact detection: {what} ({e:?})")
     };
     let mut sc = Scene::new(caps, p, cell).map_err(detect)?;
     for (x, r) in x.iter().zip(&f.radius) {
