@@ -185,12 +185,12 @@ fn real_main(args: &[String]) -> Result<(), String> {
             }
             "--checkpoint-every" => every = count(it.next(), "--checkpoint-every")?,
             "--stop-after" => stop_after = Some(count(it.next(), "--stop-after")?),
-            "--resume" => resume = Some(it.next().ok_or("--resume needs a folder")?.into()),
-            "--kind" => kind = Some(it.next().ok_or("--kind needs biaxial or walled")?.clone()),
+            "--resume" => resume = Some(operand(it.next(), "--resume needs a folder")?.into()),
+            "--kind" => kind = Some(operand(it.next(), "--kind needs biaxial or walled")?),
             "--quick" => quick = true,
             "--force" => force = true,
             "--quiet" => quiet = true,
-            "--out" => out = Some(it.next().ok_or("--out needs a folder")?.into()),
+            "--out" => out = Some(operand(it.next(), "--out needs a folder")?.into()),
             s if s.starts_with("--") => return Err(format!("unknown option {s}\n{USAGE}")),
             s => files.push(s.into()),
         }
@@ -283,6 +283,16 @@ fn real_main(args: &[String]) -> Result<(), String> {
             Ok(())
         }
         other => Err(format!("unknown command {other}\n{USAGE}")),
+    }
+}
+
+/// An option's value: the next argument, unless it is missing or is
+/// itself an option (`--out --quiet` is a missing folder, not a folder
+/// named `--quiet`).
+fn operand(v: Option<&String>, missing: &str) -> Result<String, String> {
+    match v {
+        Some(v) if !v.starts_with("--") => Ok(v.clone()),
+        _ => Err(missing.to_string()),
     }
 }
 
@@ -566,6 +576,7 @@ fn write_snapshot(sd: &Path, a: &snapshot::Analysis, beta: f64, label: &str) -> 
     );
     output::write(sd, "cell.csv", &cell).map_err(io)?;
     output::write(sd, "cells.csv", &output::cells_csv(a)).map_err(io)?;
+    output::write(sd, "cell_vertices.csv", &output::cell_vertices_csv(a)).map_err(io)?;
     output::write(sd, "particles.csv", &output::particles_csv(a)).map_err(io)?;
     output::write(sd, "fabric.csv", &output::fabric_csv(a)).map_err(io)?;
     output::write(sd, "cells.vtk", &output::cells_vtk(a)).map_err(io)?;
@@ -812,7 +823,7 @@ fn sweep_main(args: &[String]) -> Result<(), String> {
             "--quick" => quick = true,
             "--force" => force = true,
             "--quiet" => quiet = true,
-            "--out" => out = Some(it.next().ok_or("--out needs a folder")?.into()),
+            "--out" => out = Some(operand(it.next(), "--out needs a folder")?.into()),
             "--jobs" => {
                 let v = it.next().ok_or("--jobs needs a count")?;
                 jobs = v

@@ -378,6 +378,10 @@ fn bad_options_and_a_gas_are_refused_with_what_to_do() {
     let o = dem2d().args(["scene", "--out", "x"]).output().unwrap();
     assert!(!o.status.success() && stderr(&o).contains("--out is not an option of dem2d scene"));
     assert!(!Path::new("x").exists());
+    // An option's missing value is not taken from the next option.
+    let o = dem2d().args(["run", "--out", "--quiet"]).output().unwrap();
+    assert!(!o.status.success() && stderr(&o).contains("--out needs a folder"));
+    assert!(!Path::new("--quiet").exists());
 }
 
 #[test]
