@@ -75,12 +75,15 @@ const USAGE: &str = "usage:
   dem2d scene [--kind biaxial|walled] [--quick]
       Prints the default scene file (every field, with its default).
   dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DEG] [--force] [--quiet]
-            [--cell-gradient L11,L12,L21,L22]
+            [--cell-gradient L11,L12,L21,L22] [--contacts FILE]
+            [--contact-columns ID1,ID2[,FORCE]] [--min-force F|mean]
+            [--rotation-column NAME] [--every K]
       Void cells of a LAMMPS or LIGGGHTS dump (columns id, x y or xs ys,
-      radius or diameter; vx vy omegaz optional): contacts from overlaps,
-      motion from the first to the last frame (or DUMP to DUMP2), or the
-      velocities of a single frame, or the structure alone. Writes the
-      snapshot tables, maps and VTK (dem2d analyse --help for more).
+      radius or diameter; vx vy omegaz optional): contacts from overlaps
+      (or --contacts), motion from the first to the last frame (or DUMP to
+      DUMP2), or the velocities of a single frame, or the structure alone;
+      --every K: a time series of frame pairs. Writes the snapshot tables,
+      maps and VTK (dem2d analyse --help for more).
   dem2d study speed-accuracy [--out DIR] [--quick] [--quiet]
       The speed-against-accuracy study (CSV and SVG into docs/charts).";
 
@@ -179,7 +182,7 @@ fn real_main(args: &[String]) -> Result<(), String> {
             seen.push(a);
         }
         match a.as_str() {
-            "-h" | "--help" if cmd != "--help" && cmd != "-h" => {
+            "-h" | "--help" => {
                 println!("{USAGE}");
                 return Ok(());
             }
