@@ -52,8 +52,10 @@ options:
                    CSV file; columns id1 id2 (or patom1 patom2), optional
                    fn (or force) and sx sy (image shift of the second atom;
                    else the nearest image)
-  --contact-columns ID1,ID2[,FORCE]
-                   the names of the id and force columns of FILE
+  --contact-columns ID1,ID2[,FORCE | ,FX,FY[,FZ]]
+                   the names of the id and force columns of FILE (with
+                   FX,FY: the normal force is the force's projection on
+                   the branch vector, as for LIGGGHTS pair/gran/local)
   --min-force F|mean
                    contacts bear load when their normal force exceeds F
                    (default 0), or the mean positive force (the strong
@@ -135,9 +137,9 @@ pub fn main(args: &[String]) -> Result<(), String> {
             "--contact-columns" => {
                 let v = value(it.next(), "--contact-columns", "ID1,ID2[,FORCE]")?;
                 let c: Vec<String> = v.split(',').map(|t| t.trim().to_string()).collect();
-                if !(2..=3).contains(&c.len()) || c.iter().any(String::is_empty) {
+                if !(2..=5).contains(&c.len()) || c.iter().any(String::is_empty) {
                     return Err(format!(
-                        "analyse: --contact-columns {v}: the two atom id columns and optionally the force column, comma-separated"
+                        "analyse: --contact-columns {v}: the two atom id columns, then optionally the normal force column or the force's FX,FY[,FZ] columns, comma-separated"
                     ));
                 }
                 columns = Some(c);

@@ -14,7 +14,10 @@
 //! `c_ids[1] c_ids[2]`, or the first two names given with
 //! `--contact-columns`), optionally the normal force (`fn`, `force`,
 //! `c_force`, or the third name given; every listed contact then bears the
-//! force 1 when there is none), and optionally the image shift of the
+//! force 1 when there is none) or the contact force's components (the
+//! third to fifth names given, `FX,FY[,FZ]`, as LIGGGHTS' `pair/gran/local
+//! force` writes them: the normal force is then the size of their
+//! projection on the branch vector), and optionally the image shift of the
 //! second atom (`sx sy`: it sits at `x2 + h (sx, sy)`; otherwise the image
 //! nearest to the first atom). Every refusal names the line and the field;
 //! memory follows the rows actually read.
@@ -31,6 +34,9 @@ pub struct ContactRow {
     pub shift: Option<[i32; 2]>,
     /// The normal force (1 when the file lists none).
     pub force: Real,
+    /// The force's x and y components, when listed instead of the normal
+    /// force (the normal force is then their projection on the branch).
+    pub vector: Option<[Real; 2]>,
     /// The line of the row (1-based).
     pub line: usize,
 }
@@ -60,6 +66,7 @@ struct Map {
     n: usize,
     ids: [usize; 2],
     force: Option<usize>,
+    vector: Option<[usize; 2]>,
     shift: Option<[usize; 2]>,
     names: Vec<String>,
 }
@@ -78,7 +85,15 @@ impl Map {
                 names.join(" ")
             ))
         };
+        let mut vector = None;
         let (ids, force) = match given {
+            Some(g) if g.len() >= 4 => {
+                vector = Some([need(&g[2])?, need(&g[3])?]);
+                if let Some(z) = g.get(4) {
+                    need(z)?;
+                }
+                ([need(&g[0])?, need(&g[1])?], None)
+            }
             Some(g) => (
                 [need(&g[0])?, need(&g[1])?],
                 g.get(2).map(|f| need(f)).transpose()?,
@@ -104,6 +119,7 @@ impl Map {
             n: names.len(),
             ids,
             force,
+            vector,
             shift,
             names,
         })
@@ -137,25 +153,31 @@ impl Map {
                 ids[0]
             ));
         }
+        let real = |c: usize| -> Result<Real, String> {
+            let v: Real = tok[c].parse().map_err(|_| {
+                format!(
+                    "line {ln}, {}: {} is not a number",
+                    self.name(c),
+                    shown(tok[c])
+                )
+            })?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(format!(
+                    "line {ln}, {}: {} is not finite",
+                    self.name(c),
+                    shown(tok[c])
+                ))
+            }
+        };
         let force = match self.force {
             None => 1.0,
-            Some(c) => {
-                let v: Real = tok[c].parse().map_err(|_| {
-                    format!(
-                        "line {ln}, {}: {} is not a number",
-                        self.name(c),
-                        shown(tok[c])
-                    )
-                })?;
-                if !v.is_finite() {
-                    return Err(format!(
-                        "line {ln}, {}: {} is not finite",
-                        self.name(c),
-                        shown(tok[c])
-                    ));
-                }
-                v
-            }
+            Some(c) => real(c)?,
+        };
+        let vector = match self.vector {
+            None => None,
+            Some([a, b]) => Some([real(a)?, real(b)?]),
         };
         let shift = match self.shift {
             None => None,
@@ -179,6 +201,7 @@ impl Map {
             ids,
             shift,
             force,
+            vector,
             line: ln,
         })
     }
@@ -209,7 +232,7 @@ pub fn parse(text: &str, timestep: u64, given: Option<&[String]>) -> Result<Cont
         }
         ContactList {
             rows,
-            forces: map.force.is_some(),
+            forces: map.force.is_some() || map.vector.is_some(),
             source: String::new(),
         }
     };
@@ -315,7 +338,7 @@ fn local_dump<'a>(
         }
         let list = ContactList {
             rows,
-            forces: map.force.is_some(),
+            forces: map.force.is_some() || map.vector.is_some(),
             source: String::new(),
         };
         if ts == timestep {
@@ -362,6 +385,17 @@ ITEM: ENTRIES patom1 patom2 force
         let given = ["a".to_string(), "b".to_string()];
         let c = parse("x,a,b\n0,1,2\n", 0, Some(&given)).unwrap();
         assert_eq!(c.rows[0].ids, [1, 2]);
+        let given: Vec<String> = ["c[7]", "c[8]", "c[10]", "c[11]", "c[12]"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let t = LOCAL.replace(
+            "patom1 patom2 force\n1 2 0.5\n2 3 1.5",
+            "c[7] c[8] c[10] c[11] c[12]\n1 2 0.5 -1 0\n2 3 1.5 2 0",
+        );
+        let c = parse(&t, 10, Some(&given)).unwrap();
+        assert!(c.forces);
+        assert_eq!(c.rows[1].vector, Some([1.5, 2.0]));
     }
 
     #[test]

@@ -157,7 +157,18 @@ fn listed(f: &Frame, list: &ContactList) -> Result<State, String> {
                 branch.norm()
             ));
         }
-        contacts.push(([a as u32, b as u32], shift, [r.force, 0.0]));
+        // A force vector: its normal part, along the branch.
+        let force = match r.vector {
+            Some([fx, fy]) => (fx * branch.x + fy * branch.y).abs() / branch.norm(),
+            None => r.force,
+        };
+        if !force.is_finite() {
+            return Err(format!(
+                "{}: line {}: the contact's normal force is not finite (coincident atoms?)",
+                list.source, r.line
+            ));
+        }
+        contacts.push(([a as u32, b as u32], shift, [force, 0.0]));
     }
     Ok(State {
         strain: 0.0,

@@ -426,7 +426,7 @@ fn listed_contacts_replace_the_overlaps_and_a_force_threshold_thins_them() {
         .map(|l| l.split(' ').map(|v| v.parse().unwrap()).collect())
         .collect();
     let (w, h) = (M as f64, N as f64 * 3f64.sqrt() / 2.0);
-    let (mut csv, mut local) = (String::from("id1,id2,fn\n"), Vec::new());
+    let (mut csv, mut local, mut vectors) = (String::from("id1,id2,fn\n"), Vec::new(), Vec::new());
     for a in 0..p.len() {
         for b in a + 1..p.len() {
             let (mut dx, mut dy) = (p[b][2] - p[a][2], p[b][3] - p[a][3]);
@@ -436,6 +436,12 @@ fn listed_contacts_replace_the_overlaps_and_a_force_threshold_thins_them() {
                 let f = 1 + local.len() % 3;
                 csv += &format!("{},{},{f}\n", p[a][0], p[b][0]);
                 local.push(format!("{} {} {f}", p[a][0], p[b][0]));
+                // The force on the first atom: normal (away from the second)
+                // plus a tangential part that must not count.
+                let d = dx.hypot(dy);
+                let (nx, ny) = (-dx / d, -dy / d);
+                let (fx, fy) = (f as f64 * nx - 0.7 * ny, f as f64 * ny + 0.7 * nx);
+                vectors.push(format!("{} {} {fx:?} {fy:?} 0", p[a][0], p[b][0]));
             }
         }
     }
@@ -492,6 +498,35 @@ fn listed_contacts_replace_the_overlaps_and_a_force_threshold_thins_them() {
         "{summary}"
     );
     assert!(summary.contains("normal force above 1.5e0"), "{summary}");
+    // LIGGGHTS pair/gran/local: force components, the normal force their
+    // projection on the branch.
+    let gran = dir.join("gran.local");
+    std::fs::write(
+        &gran,
+        format!(
+            "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n{}\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ENTRIES c_g[7] c_g[8] c_g[10] c_g[11] c_g[12]\n{}\n",
+            vectors.len(),
+            vectors.join("\n")
+        ),
+    )
+    .unwrap();
+    let o = analyse(&[
+        dump.to_str().unwrap(),
+        "--contacts",
+        gran.to_str().unwrap(),
+        "--contact-columns",
+        "c_g[7],c_g[8],c_g[10],c_g[11],c_g[12]",
+        "--min-force",
+        "1.5",
+        "--out",
+        dir.join("gran").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        summary.contains("288 contacts, 144 void cells"),
+        "{summary}"
+    );
     // Above the mean (2), a third of a lattice's contacts: no network,
     // explained.
     let o = strong("mean", "mean");
