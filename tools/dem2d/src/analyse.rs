@@ -22,7 +22,8 @@ pub const HELP: &str = "usage: dem2d analyse DUMP [DUMP2] [--out DIR] [--beta DE
                      [--rotation-column NAME] [--every K] [--force] [--quiet]
   The void cells of a LAMMPS or LIGGGHTS text dump (dump custom: columns id,
   x y (or xu yu, xs ys, xsu ysu), radius or diameter; vx vy and omegaz
-  optional; an orthogonal box, periodic (pp pp) or not). Contacts are the
+  optional; an orthogonal box or one with an xy tilt only, periodic
+  (pp pp) or not). Contacts are the
   overlapping disk pairs (the overlap standing for the force), or those
   listed with --contacts. The motion is:
     two frames (the first and last of DUMP, or the first of DUMP and of

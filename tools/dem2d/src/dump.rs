@@ -5,8 +5,10 @@
 //! A frame must give `id`, `x` and `y` (or unwrapped `xu yu`, or scaled
 //! `xs ys` / `xsu ysu`) and either `radius` or `diameter`; `vx`, `vy` and a
 //! spin about z (`omegaz`, or LIGGGHTS' `omega[3]`) are used when present.
-//! The box must be orthogonal (`ITEM: BOX BOUNDS` with two numbers per
-//! line); `pp` in the first two directions makes it periodic. The z
+//! The box is orthogonal (`ITEM: BOX BOUNDS` with two numbers per line) or
+//! triclinic with an `xy` tilt only (`ITEM: BOX BOUNDS xy xz yz`, three
+//! numbers per line, `xz = yz = 0`: a sheared 2-D box); `pp` in the first
+//! two directions makes it periodic. The z
 //! coordinate is ignored (a monolayer or a `dimension 2` run). A column of
 //! rotation angles about z (radians, counter-clockwise, accumulated over
 //! the run: `theta`, `f_rot`, `f_rot[3]`, or one named by the caller) gives
@@ -33,8 +35,10 @@ pub struct Frame {
     pub line: usize,
     /// Box lower corner (x, y).
     pub lo: Vec2,
-    /// Box upper corner (x, y).
+    /// Box upper corner (x, y) of the untilted box: `lo + (lx, ly)`.
     pub hi: Vec2,
+    /// The `xy` tilt of a triclinic box (0 for an orthogonal one).
+    pub tilt: Real,
     /// Periodic in x and in y.
     pub periodic: [bool; 2],
     /// Atom ids (distinct).
@@ -52,9 +56,10 @@ pub struct Frame {
 }
 
 impl Frame {
-    /// The cell matrix of the box.
+    /// The cell matrix of the box (columns: the box vectors `(lx, 0)` and
+    /// `(xy, ly)`).
     pub fn h(&self) -> Mat2 {
-        Mat2::new(self.hi.x - self.lo.x, 0.0, 0.0, self.hi.y - self.lo.y)
+        Mat2::new(self.hi.x - self.lo.x, self.tilt, 0.0, self.hi.y - self.lo.y)
     }
 }
 
@@ -234,7 +239,7 @@ fn frame(lines: &mut Lines, angle: Option<&str>) -> Result<Frame, String> {
         }
     };
     let mut n: Option<(u64, usize)> = None;
-    let mut bounds: Option<(Vec2, Vec2, [bool; 2])> = None;
+    let mut bounds: Option<(Vec2, Vec2, Real, [bool; 2])> = None;
     let (hl, cols) = loop {
         let (ln, l) = lines.need("'ITEM: ATOMS'")?;
         if l.starts_with("ITEM: NUMBER OF ATOMS") {
@@ -263,7 +268,7 @@ fn frame(lines: &mut Lines, angle: Option<&str>) -> Result<Frame, String> {
     let (n, nl) = n.ok_or(format!(
         "line {start}: the frame has no 'ITEM: NUMBER OF ATOMS' before its atoms (line {hl})"
     ))?;
-    let (lo, hi, periodic) = bounds.ok_or(format!(
+    let (lo, hi, tilt, periodic) = bounds.ok_or(format!(
         "line {start}: the frame has no 'ITEM: BOX BOUNDS' before its atoms (line {hl})"
     ))?;
     // Storage grows with the rows read, never with the declared count.
@@ -273,6 +278,7 @@ fn frame(lines: &mut Lines, angle: Option<&str>) -> Result<Frame, String> {
         line: start,
         lo,
         hi,
+        tilt,
         periodic,
         id: Vec::new(),
         x: Vec::new(),
@@ -314,8 +320,10 @@ fn frame(lines: &mut Lines, angle: Option<&str>) -> Result<Frame, String> {
         }
         let (mut x, mut y) = (get(cols.x)?, get(cols.y)?);
         if cols.scaled {
-            x = lo.x + x * (hi.x - lo.x);
-            y = lo.y + y * (hi.y - lo.y);
+            (x, y) = (
+                lo.x + x * (hi.x - lo.x) + y * tilt,
+                lo.y + y * (hi.y - lo.y),
+            );
             if !(x.is_finite() && y.is_finite()) {
                 return Err(format!(
                     "line {ln}, {}: the scaled position is out of range",
@@ -356,42 +364,70 @@ fn frame(lines: &mut Lines, angle: Option<&str>) -> Result<Frame, String> {
     Ok(f)
 }
 
-/// The three lines after `ITEM: BOX BOUNDS <flags>` (line `ln`).
+/// The three lines after `ITEM: BOX BOUNDS <flags>` (line `ln`): the
+/// lower and upper corners of the untilted box, its `xy` tilt, and the
+/// periodicity in x and y.
 fn box_bounds(
     lines: &mut Lines,
     flags: &str,
     ln: usize,
-) -> Result<(Vec2, Vec2, [bool; 2]), String> {
+) -> Result<(Vec2, Vec2, Real, [bool; 2]), String> {
     let flags: Vec<&str> = flags.split_whitespace().collect();
-    if flags.iter().any(|f| ["xy", "xz", "yz"].contains(f)) {
-        return Err(format!(
-            "line {ln}: a triclinic box (tilt factors); only orthogonal boxes are read"
-        ));
-    }
+    let triclinic = flags.iter().any(|f| ["xy", "xz", "yz"].contains(f));
+    let flags: Vec<&str> = flags
+        .into_iter()
+        .filter(|f| !["xy", "xz", "yz"].contains(f))
+        .collect();
     let pp = |i: usize| flags.get(i).map(|f| *f == "pp").unwrap_or(false);
-    let mut lohi = [[0.0; 2]; 3];
-    for (d, row) in lohi.iter_mut().enumerate() {
+    let per = if triclinic { 3 } else { 2 };
+    let mut b = [[0.0; 3]; 3];
+    for (d, row) in b.iter_mut().enumerate() {
         let axis = ["x", "y", "z"][d];
-        let (bl, b) = lines.need(&format!("the {axis} bounds of the box"))?;
-        let tok: Vec<&str> = b.split_whitespace().collect();
-        if tok.len() != 2 {
+        let (bl, text) = lines.need(&format!("the {axis} bounds of the box"))?;
+        let tok: Vec<&str> = text.split_whitespace().collect();
+        if tok.len() != per {
             return Err(format!(
-                "line {bl}, {axis} box bounds: {} values, expected 'lo hi'",
-                tok.len()
+                "line {bl}, {axis} box bounds: {} values, expected {}",
+                tok.len(),
+                if triclinic { "'lo hi tilt'" } else { "'lo hi'" }
             ));
         }
-        row[0] = real(Some(tok[0]), &format!("{axis}lo"), bl)?;
-        row[1] = real(Some(tok[1]), &format!("{axis}hi"), bl)?;
-        if d < 2 && !(row[1] > row[0] && (row[1] - row[0]).is_finite()) {
+        let tilt = ["xy", "xz", "yz"][d];
+        for (k, name) in [format!("{axis}lo"), format!("{axis}hi"), tilt.to_string()]
+            .iter()
+            .take(per)
+            .enumerate()
+        {
+            row[k] = real(Some(tok[k]), name, bl)?;
+        }
+        if d > 0 && row[2] != 0.0 {
             return Err(format!(
-                "line {bl}, {axis} box bounds: {axis}hi = {} must exceed {axis}lo = {}",
-                row[1], row[0]
+                "line {bl}, {tilt}: a tilt out of the xy plane ({}); only the xy tilt of a 2-D box is read",
+                row[2]
+            ));
+        }
+    }
+    // LAMMPS writes the bounding box of a tilted box: take the tilt out.
+    let xy = b[0][2];
+    let (xlo, xhi) = (b[0][0] - xy.min(0.0), b[0][1] - xy.max(0.0));
+    for (d, (lo, hi)) in [(xlo, xhi), (b[1][0], b[1][1])].iter().enumerate() {
+        let axis = ["x", "y"][d];
+        if !(hi > lo && (hi - lo).is_finite()) {
+            return Err(format!(
+                "line {}, {axis} box bounds: {axis}hi = {hi} must exceed {axis}lo = {lo}{}",
+                ln + 1 + d,
+                if d == 0 && xy != 0.0 {
+                    " (without the tilt)"
+                } else {
+                    ""
+                }
             ));
         }
     }
     Ok((
-        Vec2::new(lohi[0][0], lohi[1][0]),
-        Vec2::new(lohi[0][1], lohi[1][1]),
+        Vec2::new(xlo, b[1][0]),
+        Vec2::new(xhi, b[1][1]),
+        xy,
         [pp(0), pp(1)],
     ))
 }
@@ -438,6 +474,28 @@ ITEM: ATOMS id xs ys radius
         assert_eq!(f[1].line, 12);
         assert!(f[1].v.is_none());
         assert_eq!(f[0].h(), Mat2::new(4.0, 0.0, 0.0, 2.0));
+    }
+
+    #[test]
+    fn a_tilted_box_is_read_without_its_tilt_in_the_bounds() {
+        // LAMMPS writes xlo_bound = xlo + min(0, xy), xhi_bound = xhi +
+        // max(0, xy).
+        let t = TWO.replace(
+            "ITEM: BOX BOUNDS pp pp pp\n0 4\n0 2\n-0.5 0.5",
+            "ITEM: BOX BOUNDS xy xz yz pp pp pp\n-1 4 -1\n0 2 0\n-0.5 0.5 0",
+        );
+        let f = parse(&t).unwrap();
+        assert_eq!(
+            (f[0].lo, f[0].hi, f[0].tilt),
+            (Vec2::new(0.0, 0.0), Vec2::new(4.0, 2.0), -1.0)
+        );
+        assert_eq!(f[0].h(), Mat2::new(4.0, -1.0, 0.0, 2.0));
+        assert_eq!(f[0].periodic, [true, true]);
+        let e = parse(&t.replace("0 2 0\n", "0 2 0.5\n")).unwrap_err();
+        assert!(
+            e.contains("line 7, xz") && e.contains("out of the xy plane"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -295,6 +295,7 @@ fn random_frame(rng: &mut Rng, m: usize, grow: f64, speed: f64, periodic: bool) 
         line: 1,
         lo: Vec2::new(-1.0, 3.0),
         hi: Vec2::new(-1.0 + m as f64, 3.0 + m as f64 * h),
+        tilt: 0.0,
         periodic: [periodic; 2],
         id: (0..n as u64).map(|k| 5 * k + 1).collect(),
         x: x.iter().map(|p| p + Vec2::new(-1.0, 3.0)).collect(),

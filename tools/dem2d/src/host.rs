@@ -52,31 +52,24 @@ pub enum MinForce {
     Mean,
 }
 
-/// Positions wrapped into a periodic box, `lo + h [0, 1)`; rows already in
-/// it keep their exact coordinates.
+/// Positions wrapped into a periodic box, `lo + h [0, 1)^2`; rows already
+/// in it keep their exact coordinates.
 fn wrapped(f: &Frame, periodic: bool) -> Vec<Vec2> {
-    if !periodic {
-        return f.x.clone();
-    }
-    let w = f.hi - f.lo;
-    let wrap = |x: Real, lo: Real, hi: Real, w: Real| {
-        if (lo..hi).contains(&x) {
-            return x;
-        }
-        let s = (x - lo) / w;
-        let y = lo + (s - s.floor()) * w;
-        if y < hi {
-            y
-        } else {
-            lo
-        }
+    let h = f.h();
+    let hinv = match h.try_inverse() {
+        Some(hi) if periodic => hi,
+        _ => return f.x.clone(),
     };
     f.x.iter()
         .map(|p| {
-            Vec2::new(
-                wrap(p.x, f.lo.x, f.hi.x, w.x),
-                wrap(p.y, f.lo.y, f.hi.y, w.y),
-            )
+            let s = hinv * (p - f.lo);
+            let inside = |t: Real| (0.0..1.0).contains(&t);
+            if inside(s.x) && inside(s.y) {
+                return *p;
+            }
+            let t = Vec2::new(s.x - s.x.floor(), s.y - s.y.floor());
+            let t = t.map(|v| if v < 1.0 { v } else { 0.0 });
+            f.lo + h * t
         })
         .collect()
 }
@@ -211,6 +204,7 @@ fn detected(f: &Frame) -> Result<State, String> {
     let x = wrapped(f, periodic);
     let cell = if periodic {
         Cell {
+            h,
             origin: f.lo,
             ..Cell::periodic_rect(h[(0, 0)], h[(1, 1)])
         }

@@ -663,3 +663,64 @@ fn every_k_frames_give_one_time_series() {
     assert!(!dir.join("x").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `text` (one frame of `lattice`) in a box tilted by `tilt` (a whole
+/// number of lattice spacings, so the lattice is periodic in it too), then
+/// sheared by `gamma` (positions and tilt), as LAMMPS writes a triclinic
+/// box (`BOX BOUNDS xy xz yz` with the bounding box).
+fn sheared(text: &str, tilt: f64, gamma: f64) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let b = |k: usize| -> Vec<f64> { lines[k].split(' ').map(|v| v.parse().unwrap()).collect() };
+    let (x, y) = (b(5), b(6));
+    let xy = tilt + gamma * (y[1] - y[0]);
+    let mut out = lines[..4].join("\n");
+    out += &format!(
+        "\nITEM: BOX BOUNDS xy xz yz pp pp pp\n{:?} {:?} {xy:?}\n{:?} {:?} 0\n-0.5 0.5 0\n{}\n",
+        x[0] + xy.min(0.0),
+        x[1] + xy.max(0.0),
+        y[0],
+        y[1],
+        lines[8]
+    );
+    for l in &lines[9..] {
+        let mut t: Vec<String> = l.split(' ').map(String::from).collect();
+        let (px, py): (f64, f64) = (t[2].parse().unwrap(), t[3].parse().unwrap());
+        t[2] = format!("{:?}", px + gamma * (py - y[0]));
+        out += &t.join(" ");
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn a_sheared_triclinic_box_gives_the_imposed_shear() {
+    let dir = tmp("triclinic");
+    let dump = dir.join("shear.dump");
+    let base = lattice(100, [1.0, 1.0], None);
+    let later = lattice(200, [1.0, 1.0], None);
+    // A box tilted by three spacings (rows outside it are wrapped in),
+    // then sheared by 2e-3.
+    std::fs::write(
+        &dump,
+        sheared(&base, 3.0, 0.0) + &sheared(&later, 3.0, 2e-3),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = analyse(&[dump.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    every_cell_has(&out, [0.0, 2e-3, 0.0, 0.0], 1e-12);
+    let (_, cell) = csv(&out.join("cell.csv"));
+    assert_eq!((cell[0]["h11"], cell[0]["h12"]), (M as f64, 3.0));
+    let (_, parts) = csv(&out.join("particles.csv"));
+    let (h12, h22) = (cell[0]["h12"], cell[0]["h22"]);
+    for p in &parts {
+        // Inside the tilted box: 0 <= s < 1 in its own coordinates.
+        let sy = (p["y"] - LO[1]) / h22;
+        let sx = (p["x"] - LO[0] - h12 * sy) / M as f64;
+        assert!(
+            (0.0..1.0).contains(&sx) && (0.0..1.0).contains(&sy),
+            "{p:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
