@@ -289,7 +289,7 @@ fn analyse_with(
         force_threshold: a.min_force,
         ..Options::default()
     };
-    let mut ws = Workspace::new(voidcell::workspace_size(n, pairs.len()));
+    let mut ws = Workspace::try_new(voidcell::workspace_size(n, pairs.len()))?;
     let vc = voidcell::analyse(&asm, &motion, &opts, ws.bytes())
         .map_err(|e| format!("void-cell analysis: {}", explain(e)))?;
     let nc = vc.graph.cells();
@@ -430,6 +430,19 @@ pub(crate) struct Workspace(Vec<u64>);
 impl Workspace {
     pub(crate) fn new(bytes: usize) -> Workspace {
         Workspace(vec![0u64; bytes.div_ceil(8)])
+    }
+    /// As [`Workspace::new`], with a refusal instead of an abort when the
+    /// memory is not there (or the size overflowed to `usize::MAX`).
+    pub(crate) fn try_new(bytes: usize) -> Result<Workspace, String> {
+        let words = bytes.div_ceil(8);
+        let mut v: Vec<u64> = Vec::new();
+        if bytes == usize::MAX || v.try_reserve_exact(words).is_err() {
+            return Err(format!(
+                "the void-cell analysis needs {bytes} bytes of workspace, which cannot be allocated"
+            ));
+        }
+        v.resize(words, 0);
+        Ok(Workspace(v))
     }
     pub(crate) fn bytes(&mut self) -> &mut [u8] {
         let n = self.0.len() * 8;
