@@ -66,7 +66,9 @@ options:
                    accumulated) for the rotations between two frames
   --every K        a time series: frames 0 and K, K and 2K, ... of DUMP, one
                    row each in DIR/series.csv (counts, box and mean
-                   gradients, structure and fabric values), and summary.txt
+                   gradients, structure and fabric values), and summary.txt;
+                   with --contacts (a dump local), each pair's contacts are
+                   the frame at its first timestep
   --force          write into an existing non-empty folder
   --quiet          print nothing on success
   -h, --help       this text";
@@ -176,19 +178,31 @@ pub fn main(args: &[String]) -> Result<(), String> {
     let dir = out.unwrap_or_else(|| PathBuf::from("dem2d-analysis"));
     check_output(&dir, force)?;
     if let Some(k) = every {
-        if files.len() != 1 || contacts.is_some() || cell_gradient.is_some() {
+        if files.len() != 1 || cell_gradient.is_some() {
             return Err(
-                "analyse: --every analyses the frames of one dump, with contacts from the overlaps (no DUMP2, --contacts or --cell-gradient)"
+                "analyse: --every analyses the frames of one dump (no DUMP2 or --cell-gradient)"
                     .into(),
             );
         }
+        let lists = match &contacts {
+            None => None,
+            Some(p) => {
+                let t = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+                let mut frames = crate::contacts::parse_frames(&t, columns.as_deref())
+                    .map_err(|e| format!("{}: {e}", p.display()))?;
+                for (_, l) in &mut frames {
+                    l.source = p.display().to_string();
+                }
+                Some(frames)
+            }
+        };
         let opts = HostOptions {
             beta,
             cell_gradient: None,
             contacts: None,
             min_force,
         };
-        return series(&files[0], k, angle.as_deref(), &opts, &dir, quiet);
+        return series(&files[0], k, angle.as_deref(), &opts, lists, &dir, quiet);
     }
     let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
     let (a, b) = host::frames(&refs, angle.as_deref())?;
@@ -270,11 +284,13 @@ pub fn main(args: &[String]) -> Result<(), String> {
 
 /// `--every K`: frames 0 and K, K and 2K, ... of `file`, one row each in
 /// `series.csv`; a pair whose analysis fails is listed in `summary.txt`.
+#[allow(clippy::too_many_arguments)]
 fn series(
     file: &Path,
     k: usize,
     angle: Option<&str>,
     opts: &HostOptions,
+    lists: Option<Vec<(u64, crate::contacts::ContactList)>>,
     dir: &Path,
     quiet: bool,
 ) -> Result<(), String> {
@@ -295,7 +311,24 @@ fn series(
     for i in (0..frames.len() - k).step_by(k) {
         let (a, b) = (&frames[i], &frames[i + k]);
         let span = format!("timesteps {} to {}", a.timestep, b.timestep);
-        let an = host::analyse_frames(a, Some(b), opts).and_then(|(an, _)| {
+        // The contacts of the pair's first frame, from its timestep's
+        // frame of the contact dump.
+        let mut o = opts.clone();
+        if let Some(lists) = &lists {
+            match lists.iter().position(|(ts, _)| *ts == a.timestep) {
+                Some(j) => o.contacts = Some(lists[j].1.clone()),
+                None => {
+                    failed += 1;
+                    let _ = writeln!(
+                        summary,
+                        "{span}: not analysed: the contact dump has no frame at timestep {}",
+                        a.timestep
+                    );
+                    continue;
+                }
+            }
+        }
+        let an = host::analyse_frames(a, Some(b), &o).and_then(|(an, _)| {
             finite(&an)?;
             Ok(an)
         });

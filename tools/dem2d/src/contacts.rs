@@ -220,7 +220,17 @@ pub fn parse(text: &str, timestep: u64, given: Option<&[String]>) -> Result<Cont
         return Err("no contacts: the file is empty".into());
     };
     let list = if first.starts_with("ITEM:") {
-        local_dump(&mut lines, timestep, given)?
+        let mut frames = local_dump(&mut lines, given)?;
+        let n = frames.len();
+        match frames.iter().position(|(ts, _)| *ts == timestep) {
+            Some(k) => frames.swap_remove(k).1,
+            None if n == 1 => frames.swap_remove(0).1,
+            None => {
+                return Err(format!(
+                    "no frame of the contact dump is at timestep {timestep} ({n} frames)"
+                ))
+            }
+        }
     } else {
         let (hl, header) = lines.next().expect("a first line");
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
@@ -236,6 +246,39 @@ pub fn parse(text: &str, timestep: u64, given: Option<&[String]>) -> Result<Cont
             source: String::new(),
         }
     };
+    distinct(&list)?;
+    Ok(list)
+}
+
+/// Every frame of a LAMMPS local dump, with its timestep (for a time
+/// series).
+pub fn parse_frames(
+    text: &str,
+    given: Option<&[String]>,
+) -> Result<Vec<(u64, ContactList)>, String> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(k, l)| (k + 1, l))
+        .filter(|(_, l)| !l.trim().is_empty())
+        .peekable();
+    match lines.peek() {
+        Some((_, l)) if l.starts_with("ITEM:") => {}
+        _ => {
+            return Err(
+                "not a LAMMPS dump local (a CSV list has no timesteps to follow a run)".into(),
+            )
+        }
+    }
+    let frames = local_dump(&mut lines, given)?;
+    for (_, list) in &frames {
+        distinct(list)?;
+    }
+    Ok(frames)
+}
+
+/// Refuses a contact listed twice (either orientation).
+fn distinct(list: &ContactList) -> Result<(), String> {
     let mut seen: HashMap<([u64; 2], Option<[i32; 2]>), usize> = HashMap::new();
     for r in &list.rows {
         // Either orientation: the same contact.
@@ -252,17 +295,15 @@ pub fn parse(text: &str, timestep: u64, given: Option<&[String]>) -> Result<Cont
             ));
         }
     }
-    Ok(list)
+    Ok(())
 }
 
-/// The frame of a LAMMPS local dump at `timestep` (or its only frame).
+/// The frames of a LAMMPS local dump with their timesteps.
 fn local_dump<'a>(
     lines: &mut std::iter::Peekable<impl Iterator<Item = (usize, &'a str)>>,
-    timestep: u64,
     given: Option<&[String]>,
-) -> Result<ContactList, String> {
-    let mut frames = 0;
-    let mut only: Option<ContactList> = None;
+) -> Result<Vec<(u64, ContactList)>, String> {
+    let mut frames = Vec::new();
     while let Some((ln, l)) = lines.next() {
         if l.trim_end() != "ITEM: TIMESTEP" {
             return Err(format!(
@@ -318,7 +359,6 @@ fn local_dump<'a>(
         let (n, nl) = n.ok_or(format!(
             "line {hl}: the frame has no 'ITEM: NUMBER OF ENTRIES' before its entries"
         ))?;
-        frames += 1;
         let mut rows = Vec::new();
         for row in 0..n {
             let Some((ln, l)) = lines.next_if(|(_, l)| !l.starts_with("ITEM:")) else {
@@ -341,17 +381,9 @@ fn local_dump<'a>(
             forces: map.force.is_some() || map.vector.is_some(),
             source: String::new(),
         };
-        if ts == timestep {
-            return Ok(list);
-        }
-        only = Some(list);
+        frames.push((ts, list));
     }
-    match (frames, only) {
-        (1, Some(list)) => Ok(list),
-        _ => Err(format!(
-            "no frame of the contact dump is at timestep {timestep} ({frames} frames)"
-        )),
-    }
+    Ok(frames)
 }
 
 #[cfg(test)]

@@ -652,6 +652,39 @@ fn every_k_frames_give_one_time_series() {
         "{summary}"
     );
     assert!(!out.join("cells.csv").exists());
+    // With the contacts of a dump local, one frame per pair's start: the
+    // pair whose start has none is listed.
+    let mut local = String::new();
+    for ts in [0, 100] {
+        let rows = contact_rows(&frame(0));
+        local += &format!(
+            "ITEM: TIMESTEP\n{ts}\nITEM: NUMBER OF ENTRIES\n{}\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ENTRIES patom1 patom2\n{}\n",
+            rows.len(),
+            rows.join("\n")
+        );
+    }
+    let ldump = dir.join("pairs.local");
+    std::fs::write(&ldump, local).unwrap();
+    let out = dir.join("listed");
+    let o = analyse(&[
+        dump.to_str().unwrap(),
+        "--every",
+        "1",
+        "--contacts",
+        ldump.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
+    assert!(
+        summary.contains("3 pairs every 1 frames, 2 analysed"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("the contact dump has no frame at timestep 200"),
+        "{summary}"
+    );
     let o = analyse(&[
         dump.to_str().unwrap(),
         "--every",
@@ -723,4 +756,26 @@ fn a_sheared_triclinic_box_gives_the_imposed_shear() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The overlapping pairs of a `lattice` frame (nearest image) as `id1 id2`.
+fn contact_rows(text: &str) -> Vec<String> {
+    let p: Vec<Vec<f64>> = text
+        .lines()
+        .skip(9)
+        .map(|l| l.split(' ').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let (w, h) = (M as f64, N as f64 * 3f64.sqrt() / 2.0);
+    let mut rows = Vec::new();
+    for a in 0..p.len() {
+        for b in a + 1..p.len() {
+            let (mut dx, mut dy) = (p[b][2] - p[a][2], p[b][3] - p[a][3]);
+            dx -= w * (dx / w).round();
+            dy -= h * (dy / h).round();
+            if dx.hypot(dy) < p[a][5] + p[b][5] {
+                rows.push(format!("{} {}", p[a][0], p[b][0]));
+            }
+        }
+    }
+    rows
 }
