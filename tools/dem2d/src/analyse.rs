@@ -601,11 +601,16 @@ fn staged(
     dir: &Path,
     fill: impl FnOnce(&Path) -> Result<Vec<&'static str>, String>,
 ) -> Result<(), String> {
-    let parent = match dir.parent() {
+    // An existing folder by its real name (`--out .` has none of its own).
+    let real = match std::fs::canonicalize(dir) {
+        Ok(p) => p,
+        Err(_) => dir.to_path_buf(),
+    };
+    let parent = match real.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let name = dir
+    let name = real
         .file_name()
         .ok_or(format!("{}: not a folder name", dir.display()))?
         .to_string_lossy()
