@@ -729,7 +729,7 @@ fn roller_bearings(d: &CellDetail, label: &str, window: Real, path: &Path) -> Re
     let mut s = svg_open(900.0, h + 70.0);
     let _ = writeln!(
         s,
-        "<text x=\"20\" y=\"26\" font-family=\"sans-serif\" font-size=\"15\">Roller bearings, eps_q {:.1} % to {:.1} %, {label}: {} contacts turning in opposite senses, both disks faster than 4 in 5 (red)</text>\n<g transform=\"translate(20,45)\">",
+        "<text x=\"20\" y=\"26\" font-family=\"sans-serif\" font-size=\"15\">Roller bearings, eps_q {:.1} % to {:.1} %, {label}: {} fast counter-rotating contacts (red)</text>\n<g transform=\"translate(20,45)\">",
         100.0 * d.eps_q,
         100.0 * (d.eps_q + window),
         d.counter_rotating.len()
