@@ -68,6 +68,13 @@ pub enum Status {
     /// after the force evaluation a step may begin with). Use a smaller
     /// time step or a larger skin.
     StepTooLarge = 23,
+    /// The time step is above the linear stability limit of the scene's
+    /// contact network (every integrator but forward Euler: the step would
+    /// start a blow-up, which Coulomb sliding can hold at a bounded but
+    /// meaningless energy); the state is as it was before the step. Use a
+    /// step below [`crate::scene::Scene::packing_stability_limit`], or
+    /// [`crate::scene::Scene::packing_critical_time_step`] to be safe.
+    UnstableStep = 24,
 }
 
 /// The crate's result type.
@@ -75,7 +82,7 @@ pub type Result<T> = core::result::Result<T, Status>;
 
 impl Status {
     /// Every status, in numeric order.
-    pub const ALL: [Status; 24] = [
+    pub const ALL: [Status; 25] = [
         Status::Ok,
         Status::NullPointer,
         Status::InvalidArgument,
@@ -100,6 +107,7 @@ impl Status {
         Status::Unsupported,
         Status::NotConverged,
         Status::StepTooLarge,
+        Status::UnstableStep,
     ];
 
     /// Converts a raw integer (from C) into a status, if it names one.
@@ -134,6 +142,9 @@ impl Status {
             Status::Unsupported => "not supported by this build",
             Status::NotConverged => "step cap reached before the criterion was met",
             Status::StepTooLarge => "step moves particles beyond the skin (state restored)",
+            Status::UnstableStep => {
+                "step above the contact network's stability limit (state restored)"
+            }
         }
     }
 }

@@ -98,6 +98,7 @@ pub extern "C" fn dem2d_status_str(status: i32) -> *const core::ffi::c_char {
         Unsupported => "not supported by this build",
         NotConverged => "step cap reached before the criterion was met",
         StepTooLarge => "step moves particles beyond the skin (state restored)",
+        UnstableStep => "step above the contact network's stability limit (state restored)",
     );
     p as *const core::ffi::c_char
 }

@@ -3,7 +3,8 @@
 use super::Scene;
 use crate::geom::{cross, shift_vec, sqrt, Mat2, Real, Vec2};
 use crate::timestep::{
-    gershgorin_critical_step, gershgorin_omega_squared, pair_critical_step, DEFAULT_DT_FRACTION,
+    gershgorin_critical_step, gershgorin_omega_squared, gershgorin_omega_squared_split,
+    lanczos_omega_squared, pair_critical_step, NetworkContact, DEFAULT_DT_FRACTION,
 };
 
 /// Linear and angular momentum of the fluctuating motion.
@@ -118,19 +119,186 @@ impl<'a> Scene<'a> {
     /// The Gershgorin critical step over the touching contacts of the last
     /// evaluation, a rigorous lower bound on the stability limit of the
     /// current packing (see [`crate::timestep`]). `rows` is scratch of at
-    /// least `3 * len()` values.
+    /// least `3 * len()` values. [`Scene::packing_critical_time_step`] is
+    /// the same bound with the scene's own scratch.
     pub fn packing_critical_step(&self, rows: &mut [Real]) -> Real {
-        let (kn, kt) = self.params.model.stiffness();
-        let h = self.cell.h;
-        let x = &self.s.cur.x;
-        let r = &self.s.stat.radius;
-        let (pairs, shifts) = self.pairs();
-        let forces = self.pair_forces();
-        let disk = pairs
+        let s = &self.s;
+        let net = Network::of(s, self.cell.h, self.n_walls);
+        let w2 = gershgorin_omega_squared(
+            net.kn_kt(&self.params).0,
+            net.kn_kt(&self.params).1,
+            net.contacts(),
+            &s.stat.inv_mass[..self.n],
+            &s.stat.inv_inertia[..self.n],
+            &mut rows[..3 * self.n],
+        );
+        gershgorin_critical_step(w2, self.params.model.damping_ratio())
+    }
+
+    /// The packing critical time step: the Gershgorin bound
+    /// `2 / w_max (sqrt(1 + zeta^2) - zeta)` with `w_max^2` bounded by the
+    /// row sums of the mass-scaled stiffness matrix of the touching
+    /// disk-disk and disk-wall contacts of the last evaluation, every
+    /// tangential spring sticking (time). It is a rigorous lower bound on
+    /// the linear stability limit of velocity Verlet and symplectic Euler
+    /// for this contact network: 0.73 of it on the hexagonal lattice with
+    /// `kt = kn`, 0.66-0.81 on the packings of `docs/ARCHITECTURE.md` ("The
+    /// critical step of a packing"). Infinite without contacts; use
+    /// [`Scene::critical_time_step`] (the pair bound) for a scene before its
+    /// contacts form.
+    ///
+    /// Takes `&mut self` only for scratch (the buffers the next step
+    /// overwrites anyway): the state is not changed. Evaluate the forces
+    /// first ([`Scene::compute_forces`] or a step), or the contacts are
+    /// those of the last evaluation.
+    pub fn packing_critical_time_step(&mut self) -> Real {
+        let n = self.n;
+        let s = &mut self.s;
+        let net = Network::of_parts(
+            &s.cur.x[..n],
+            &s.stat.radius[..n],
+            &s.list,
+            &s.vals,
+            &s.wpairs,
+            &s.walls[..self.n_walls],
+            self.cell.h,
+        );
+        let w2 = gershgorin_omega_squared_split(
+            net.kn_kt(&self.params),
+            net.contacts(),
+            (&s.stat.inv_mass[..n], &s.stat.inv_inertia[..n]),
+            (&mut s.nxt.f[..n], &mut s.nxt.torque[..n]),
+        );
+        gershgorin_critical_step(w2, self.params.model.damping_ratio())
+    }
+
+    /// The linear stability limit of the contact network of the last
+    /// evaluation, `2 / w_max (sqrt(1 + zeta^2) - zeta)` with `w_max^2` the
+    /// Lanczos estimate of the largest eigenvalue of the mass-scaled
+    /// stiffness matrix (every tangential spring sticking; see
+    /// [`crate::timestep::lanczos_omega_squared`]) (time). An estimate from
+    /// above of the limit (the estimate of `w_max` is from below), within
+    /// 0.1 % of it on the lattices and packings measured: steps above it are
+    /// unstable while the network holds, steps below it may be stable. Costs
+    /// about [`crate::timestep::LANCZOS_STEPS`] passes over the contacts.
+    /// Infinite without contacts. Scratch and evaluation as for
+    /// [`Scene::packing_critical_time_step`].
+    pub fn packing_stability_limit(&mut self) -> Real {
+        let w2 = self.lanczos_w2();
+        gershgorin_critical_step(w2, self.params.model.damping_ratio())
+    }
+
+    /// The Lanczos estimate of `w_max^2` of the last evaluation's network.
+    pub(super) fn lanczos_w2(&mut self) -> Real {
+        let n = self.n;
+        let s = &mut self.s;
+        let net = Network::of_parts(
+            &s.cur.x[..n],
+            &s.stat.radius[..n],
+            &s.list,
+            &s.vals,
+            &s.wpairs,
+            &s.walls[..self.n_walls],
+            self.cell.h,
+        );
+        if net.contacts().next().is_none() {
+            return 0.0;
+        }
+        let nx = &mut s.nxt;
+        lanczos_omega_squared(
+            net.kn_kt(&self.params),
+            || net.contacts(),
+            (&s.stat.inv_mass[..n], &s.stat.inv_inertia[..n]),
+            (&mut nx.v[..n], &mut nx.omega[..n]),
+            (&mut nx.f[..n], &mut nx.torque[..n]),
+        )
+    }
+
+    /// The Gershgorin bound on `w_max^2` of the last evaluation's network.
+    pub(super) fn gershgorin_w2(&mut self) -> Real {
+        let n = self.n;
+        let s = &mut self.s;
+        let net = Network::of_parts(
+            &s.cur.x[..n],
+            &s.stat.radius[..n],
+            &s.list,
+            &s.vals,
+            &s.wpairs,
+            &s.walls[..self.n_walls],
+            self.cell.h,
+        );
+        gershgorin_omega_squared_split(
+            net.kn_kt(&self.params),
+            net.contacts(),
+            (&s.stat.inv_mass[..n], &s.stat.inv_inertia[..n]),
+            (&mut s.nxt.f[..n], &mut s.nxt.torque[..n]),
+        )
+    }
+}
+
+/// The touching contacts of a scene's last evaluation, as the critical-step
+/// bounds read them.
+struct Network<'s> {
+    x: &'s [Vec2],
+    radius: &'s [Real],
+    pairs: &'s [[u32; 2]],
+    shifts: &'s [crate::geom::Shift],
+    forces: &'s [[Real; 2]],
+    wpairs: &'s [[u32; 2]],
+    walls: &'s [crate::wall::Wall],
+    h: Mat2,
+}
+
+impl<'s> Network<'s> {
+    fn of(s: &'s super::Storage<'_>, h: Mat2, n_walls: usize) -> Network<'s> {
+        let n = s.cur.x.len().min(s.stat.radius.len());
+        Network::of_parts(
+            &s.cur.x[..n],
+            &s.stat.radius[..n],
+            &s.list,
+            &s.vals,
+            &s.wpairs,
+            &s.walls[..n_walls],
+            h,
+        )
+    }
+
+    fn of_parts(
+        x: &'s [Vec2],
+        radius: &'s [Real],
+        list: &'s super::PairList<'_>,
+        vals: &'s super::PairValues<'_>,
+        wpairs: &'s super::WallPairs<'_>,
+        walls: &'s [crate::wall::Wall],
+        h: Mat2,
+    ) -> Network<'s> {
+        Network {
+            x,
+            radius,
+            pairs: &list.pairs[..list.len],
+            shifts: &list.shifts[..list.len],
+            forces: &vals.force[..list.len],
+            wpairs: &wpairs.pairs[..wpairs.len],
+            walls,
+            h,
+        }
+    }
+
+    /// `(kn, kt)` of the model (`kt = 0` without friction).
+    fn kn_kt(&self, p: &super::StepParams) -> (Real, Real) {
+        p.model.stiffness()
+    }
+
+    /// Disk-disk contacts that touch (or carried a force in the last
+    /// evaluation), then disk-wall contacts that touch.
+    fn contacts(&self) -> impl Iterator<Item = NetworkContact> + '_ {
+        let (x, r, h) = (self.x, self.radius, self.h);
+        let disk = self
+            .pairs
             .iter()
-            .zip(shifts)
-            .zip(forces)
-            .filter_map(|((p, s), f)| {
+            .zip(self.shifts)
+            .zip(self.forces)
+            .filter_map(move |((p, s), f)| {
                 let (i, j) = (p[0] as usize, p[1] as usize);
                 let b = x[j] + shift_vec(&h, *s) - x[i];
                 let d = sqrt(b.norm_squared());
@@ -138,24 +306,14 @@ impl<'a> Scene<'a> {
                 (delta > 0.0 || f[0] != 0.0)
                     .then(|| (i, Some(j), b / d, r[i] - 0.5 * delta, r[j] - 0.5 * delta))
             });
-        let walls = &self.s.walls[..self.n_walls];
-        let wall = self.s.wpairs.pairs[..self.s.wpairs.len]
-            .iter()
-            .filter_map(|p| {
-                let i = p[0] as usize;
-                let w = &walls[p[1] as usize];
-                let c = w.contact(x[i]);
-                let delta = r[i] - c.distance;
-                (delta > 0.0).then(|| (i, None, -c.normal, r[i] - 0.5 * delta, 0.0))
-            });
-        let w2 = gershgorin_omega_squared(
-            kn,
-            kt,
-            disk.chain(wall),
-            &self.s.stat.inv_mass[..self.n],
-            &self.s.stat.inv_inertia[..self.n],
-            &mut rows[..3 * self.n],
-        );
-        gershgorin_critical_step(w2, self.params.model.damping_ratio())
+        let walls = self.walls;
+        let wall = self.wpairs.iter().filter_map(move |p| {
+            let i = p[0] as usize;
+            let w = &walls[p[1] as usize];
+            let c = w.contact(x[i]);
+            let delta = r[i] - c.distance;
+            (delta > 0.0).then(|| (i, None, -c.normal, r[i] - 0.5 * delta, 0.0))
+        });
+        disk.chain(wall)
     }
 }

@@ -264,6 +264,8 @@ pub struct Scene<'a> {
     wall_shift: Real,
     r_max: Real,
     last: StepStats,
+    /// The stability check of the step ([`Scene::set_stability_check`]).
+    stability: step::StabilityCheck,
     /// The pair loop's width for roots and normals (the processor's, found
     /// when the scene is made; every width gives the same bits).
     lanes: Lanes,
@@ -318,6 +320,7 @@ impl<'a> Scene<'a> {
             wall_shift: 0.0,
             r_max: 0.0,
             last: StepStats::default(),
+            stability: step::StabilityCheck::new(),
             lanes: Lanes::detect(),
             #[cfg(feature = "alloc")]
             owned: None,
@@ -379,6 +382,7 @@ impl<'a> Scene<'a> {
     fn invalidate(&mut self) {
         self.forces_valid = false;
         self.list_valid = false;
+        self.stability.reset();
     }
 
     /// The step parameters.

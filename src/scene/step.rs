@@ -41,6 +41,50 @@ pub struct StepStats {
     pub rebuilt: bool,
 }
 
+/// The state of the step's stability check: what was last checked and the
+/// last Lanczos estimate, reused while the contact network's Gershgorin
+/// bound stays within 1 % of the value it had then, for up to
+/// [`StabilityCheck::REUSE_STEPS`] steps.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct StabilityCheck {
+    enabled: bool,
+    /// The step checked on the current network (NaN: none).
+    dt_ok: Real,
+    /// The last Lanczos estimate of `w_max^2` (NaN: none), the Gershgorin
+    /// bound and the step count when it was made.
+    w2_lanczos: Real,
+    w2_gershgorin: Real,
+    at_step: u64,
+}
+
+impl StabilityCheck {
+    /// Steps for which a Lanczos estimate is reused.
+    const REUSE_STEPS: u64 = 1000;
+
+    pub(super) const fn new() -> StabilityCheck {
+        StabilityCheck {
+            enabled: true,
+            dt_ok: Real::NAN,
+            w2_lanczos: Real::NAN,
+            w2_gershgorin: Real::NAN,
+            at_step: 0,
+        }
+    }
+
+    /// The contact network may have changed (a rebuild): check again.
+    pub(super) fn network_changed(&mut self) {
+        self.dt_ok = Real::NAN;
+    }
+
+    /// Particles, parameters or the cell changed: forget everything.
+    pub(super) fn reset(&mut self) {
+        *self = StabilityCheck {
+            enabled: self.enabled,
+            ..StabilityCheck::new()
+        };
+    }
+}
+
 /// What [`Scene::run`] did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RunStats {
@@ -132,6 +176,66 @@ impl<'a> Scene<'a> {
         })
     }
 
+    /// Turns the step's stability check on (the default) or off.
+    ///
+    /// With the check on, a step of velocity Verlet or symplectic Euler
+    /// whose `dt` is above the linear stability limit of the contact network
+    /// of the last evaluation fails with [`Status::UnstableStep`] and
+    /// changes nothing. The network is checked at the first step after a
+    /// change of particles, parameters or cell, after each pair-list
+    /// rebuild, and whenever `dt` changes: first against the Gershgorin
+    /// bound ([`Scene::packing_critical_time_step`], one pass over the
+    /// contacts), and only a step above that bound against the Lanczos
+    /// estimate of the limit ([`Scene::packing_stability_limit`], reused
+    /// while the Gershgorin bound moves by less than 1 % for up to 1000
+    /// steps). Contacts that form between two rebuilds are seen at the
+    /// next one. Forward Euler, unstable at every step, is not checked.
+    pub fn set_stability_check(&mut self, on: bool) {
+        self.stability.enabled = on;
+        self.stability.reset();
+    }
+
+    /// Whether the step's stability check is on
+    /// ([`Scene::set_stability_check`]).
+    pub fn stability_check(&self) -> bool {
+        self.stability.enabled
+    }
+
+    /// Refuses a step `dt` above the network's stability limit (see
+    /// [`Scene::set_stability_check`]).
+    fn check_stability(&mut self, dt: Real) -> Result<()> {
+        let c = self.stability;
+        if !c.enabled
+            || dt == c.dt_ok
+            || self.params.integrator == crate::integrate::Integrator::ForwardEuler
+        {
+            return Ok(());
+        }
+        let zeta = self.params.model.damping_ratio();
+        let g2 = self.gershgorin_w2();
+        if dt <= crate::timestep::gershgorin_critical_step(g2, zeta) {
+            self.stability.dt_ok = dt;
+            return Ok(());
+        }
+        let fresh = c.w2_lanczos.is_finite()
+            && (g2 - c.w2_gershgorin).abs() <= 0.01 * c.w2_gershgorin
+            && self.steps - c.at_step < StabilityCheck::REUSE_STEPS;
+        let w2 = if fresh {
+            c.w2_lanczos
+        } else {
+            let w2 = self.lanczos_w2();
+            self.stability.w2_lanczos = w2;
+            self.stability.w2_gershgorin = g2;
+            self.stability.at_step = self.steps;
+            w2
+        };
+        if dt > crate::timestep::gershgorin_critical_step(w2, zeta) {
+            return Err(Status::UnstableStep);
+        }
+        self.stability.dt_ok = dt;
+        Ok(())
+    }
+
     /// Evaluates the forces of the current state without moving anything
     /// (a step of zero length).
     pub fn compute_forces(&mut self) -> Result<StepStats> {
@@ -162,6 +266,9 @@ impl<'a> Scene<'a> {
         write_ahead: bool,
         ahead: Option<Real>,
     ) -> Result<(StepStats, Option<Real>)> {
+        if dt > 0.0 {
+            self.check_stability(dt)?;
+        }
         let p = self.params;
         let co = p.integrator.coefficients();
         let c_pre = co.pre;
@@ -673,6 +780,7 @@ impl<'a> Scene<'a> {
             core::mem::swap(&mut s.list, &mut s.list_nxt);
             core::mem::swap(&mut s.wpairs, &mut s.wpairs_nxt);
             self.h_ref = h_ref;
+            self.stability.network_changed();
         }
         self.cell.h = h_new;
         self.time += dt;
