@@ -99,6 +99,13 @@ enum dem2d_status
   // after the force evaluation a step may begin with). Use a smaller
   // time step or a larger skin.
   DEM2D_STATUS_STEP_TOO_LARGE = 23,
+  // The time step is above the linear stability limit of the scene's
+  // contact network (every integrator but forward Euler: the step would
+  // start a blow-up, which Coulomb sliding can hold at a bounded but
+  // meaningless energy); the state is as it was before the step. Use a
+  // step below [`crate::scene::Scene::packing_stability_limit`], or
+  // [`crate::scene::Scene::packing_critical_time_step`] to be safe.
+  DEM2D_STATUS_UNSTABLE_STEP = 24,
 };
 #ifndef __cplusplus
 typedef int32_t dem2d_status;
@@ -607,11 +614,15 @@ dem2d_status dem2d_integrate_kick(const struct dem2d_integrate_params *params,
                                   struct dem2d_slice_f64 inv_mass,
                                   struct dem2d_slice_f64 inv_inertia);
 
-// The pair critical time step for the law and the two smallest masses of
-// `inv_mass` (one mass against a wall when there is one particle), into
-// `*dt`: `min(2 / w_n (sqrt(1 + zeta^2) - zeta), 2 / w_t)` with
-// `w_n^2 = kn (1/m_i + 1/m_j)`, `w_t^2 = 3 kt (1/m_i + 1/m_j)` (time).
-// Use a fraction of it (the scene's default is 0.1).
+// The pair (two-disk) critical time step for the law and the two smallest
+// masses of `inv_mass` (one mass against a wall when there is one
+// particle), into `*dt`: `min(2 / w_n (sqrt(1 + zeta^2) - zeta), 2 / w_t)`
+// with `w_n^2 = kn (1/m_i + 1/m_j)`, `w_t^2 = 3 kt (1/m_i + 1/m_j)` (time).
+// Use a fraction of it (the scene's default is 0.1). It is the bound of one
+// isolated contact: a dense packing is faster (its limit is 0.5 of this on
+// the hexagonal lattice with kt = kn, 0.50-0.71 on the packings measured),
+// so fractions above about 0.5 are unstable there; a scene gives the
+// packing's own bound (`dem2d_scene_packing_critical_time_step`).
 //
 // Errors (nothing written): NULL pointers, an empty array
 // (`LENGTH_MISMATCH`), NaN or infinity, inverse masses `<= 0`, a bad law.
@@ -840,8 +851,16 @@ dem2d_status dem2d_scene_run(struct dem2d_scene *scene,
                              size_t *done,
                              struct dem2d_step_stats *stats);
 
-// The pair critical time step of the scene (two smallest masses), into
-// `*dt`.
+// The pair (two-disk) critical time step of the scene, for its two
+// smallest masses, into `*dt` (time).
+//
+// This is the bound of one isolated contact, not of a packing: a disk with
+// z contacts vibrates faster, and on the hexagonal lattice with kt = kn
+// (every disk spinning the same way) the limit is half this value, so any
+// fraction above about 0.5 of it blows up in a dense packing. For a
+// packing use `dem2d_scene_packing_critical_time_step` (a rigorous bound
+// on the contact network) or `dem2d_scene_packing_stability_limit` (the
+// limit itself); this one suits a scene before its contacts form.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -1011,6 +1030,86 @@ dem2d_status dem2d_scene_get_contacts(struct dem2d_scene *scene,
                                       double *forces,
                                       size_t capacity,
                                       size_t *n_contacts);
+
+// The packing critical time step of the scene, into `*dt` (time): the
+// Gershgorin bound on the highest frequency of the contact network of the
+// last force evaluation (touching disk-disk and disk-wall contacts, every
+// tangential spring sticking), `2 / w_max (sqrt(1 + zeta^2) - zeta)`.
+//
+// It is a rigorous lower bound on the linear stability limit of velocity
+// Verlet and symplectic Euler for that network: measured at 0.65-0.99 of
+// the limit on lattices and packings (0.73 on the hexagonal lattice with
+// kt = kn), so any fraction up to 1 of it is stable while the network
+// holds; 0.9 leaves room for contacts that form before the next check.
+// Compare `dem2d_scene_critical_time_step`, the pair (two-disk) bound,
+// which a dense packing exceeds: on the hexagonal lattice with kt = kn the
+// limit is 0.5 of the pair bound, so fractions of the pair bound above
+// about 0.5 blow up there. Infinite (`INFINITY`) without contacts: use the
+// pair bound before contacts form.
+//
+// The state is not changed (the scene's step buffers serve as scratch).
+// The contacts are those of the last evaluation (a step or
+// `dem2d_scene_compute_forces`).
+//
+// Handle calls: the scene stays owned by whoever created it; every other
+// pointer is borrowed for the call only. A NULL scene or required output
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable); on any error nothing
+// is written. Not thread-safe on one scene; distinct scenes may be used
+// from distinct threads.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_packing_critical_time_step(struct dem2d_scene *scene, double *dt);
+
+// The linear stability limit of the contact network of the last force
+// evaluation, into `*dt` (time): `2 / w_max (sqrt(1 + zeta^2) - zeta)`
+// with `w_max^2` the Lanczos estimate (48 iterations) of the largest
+// eigenvalue of the mass-scaled stiffness matrix, every tangential spring
+// sticking.
+//
+// The estimate of `w_max` is from below, so this is the limit or slightly
+// above it (within 0.1 % on the lattices and packings measured): a step
+// above it blows up while the network holds; a step below it is not
+// guaranteed stable (use `dem2d_scene_packing_critical_time_step` for
+// that). It costs about 48 passes over the contacts. Infinite
+// (`INFINITY`) without contacts. State, evaluation, ownership and
+// threads as for `dem2d_scene_packing_critical_time_step`.
+//
+// # Safety
+// Every non-NULL pointer must be valid for the reads and writes this
+// documentation describes, for the duration of the call; a scene pointer
+// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_packing_stability_limit(struct dem2d_scene *scene, double *dt);
+
+// Turns the step's stability check on (`on` != 0, the default) or off
+// (`on` == 0).
+//
+// With the check on, a step of velocity Verlet or symplectic Euler whose
+// `dt` is above the linear stability limit of the contact network
+// (`dem2d_scene_packing_stability_limit`) fails with
+// `DEM2D_STATUS_UNSTABLE_STEP` and changes nothing. The network is checked
+// at the first step after a change of particles, parameters or cell,
+// after each pair-list rebuild and whenever `dt` changes: first against
+// the Gershgorin bound (one pass over the contacts), and only a step above
+// that bound against the Lanczos estimate (reused while the Gershgorin
+// bound moves by less than 1 %, for up to 1000 steps). Contacts that form
+// between two rebuilds are seen at the next one. Forward Euler is not
+// checked. A dense packing above its limit otherwise blows up silently:
+// Coulomb sliding caps the growth and no overlap or finiteness check
+// trips.
+//
+// Handle calls: the scene stays owned by whoever created it. A NULL scene
+// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
+// `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
+// scene; distinct scenes may be used from distinct threads.
+//
+// # Safety
+// A non-NULL scene pointer must come from `dem2d_scene_new` or
+// `dem2d_scene_init_in`.
+dem2d_status dem2d_scene_set_stability_check(struct dem2d_scene *scene, int32_t on);
 
 // Writes the default options (threshold 0, radius-split contact points,
 // no spins in the contact form, fractions 0.2 / 0.1 / 0.1, computed D50,

@@ -11,12 +11,25 @@
 //!   `kt > kn / 3` (the seeds use `kt = kn`).
 //!
 //! [`pair_critical_step`] is the two-body bound with the two smallest masses,
-//! the usual figure of LAMMPS, PFC and YADE users. A particle with `z`
-//! contacts vibrates faster (roughly `sqrt(z / 2)` times); the
-//! [`gershgorin_critical_step`] bound over a packing's actual contacts is a
-//! rigorous lower bound on its stability limit (Gershgorin's theorem on the
-//! mass-scaled stiffness matrix), valid while contacts neither open nor slide
-//! faster than linearly.
+//! the usual figure of LAMMPS, PFC and YADE users. It is not the limit of a
+//! packing: a disk with `z` contacts vibrates faster. On the hexagonal
+//! lattice with `kt = kn` the highest mode is every disk spinning the same
+//! way, each tangential spring stretched by `2 r theta`, `w^2 = 24 kt / m`
+//! against the pair's `6 kt / m`: the limit is half the pair bound.
+//!
+//! For the packing in hand, over its actual contacts (the mass-scaled
+//! stiffness matrix `M^-1/2 K M^-1/2`, every tangential spring sticking):
+//! * [`gershgorin_omega_squared`] bounds `w_max^2` from above (Gershgorin's
+//!   theorem), so [`gershgorin_critical_step`] is a rigorous lower bound on
+//!   the linear stability limit: measured at 0.65-0.99 of it on lattices
+//!   and packings (`docs/ARCHITECTURE.md`, "The critical step of a
+//!   packing");
+//! * [`lanczos_omega_squared`] estimates `w_max^2` from below (Ritz values
+//!   never exceed the largest eigenvalue), within 0.1 % on the same cases:
+//!   the limit itself, from above.
+//!
+//! Both are linear: a contact that opens or slides softens the network (the
+//! limit rises); one that forms stiffens it.
 
 use crate::geom::{sqrt, Real};
 
@@ -373,10 +386,13 @@ pub fn stability_limit(omega_squared: Real, zeta: Real) -> Real {
 
 /// The fraction of the pair critical step a scene uses by default.
 ///
-/// 0.1 leaves room for coordination (a dense packing's own bound is about
-/// `sqrt(2 / z)` of the pair bound, i.e. 0.5-0.7) and for the accuracy of
-/// the dashpot and the tangential spring; the speed-accuracy charts in
-/// `docs/PERFORMANCE.md` show what larger fractions cost in accuracy.
+/// 0.1 leaves room for coordination (a dense packing's own limit is 0.50-0.71
+/// of the pair bound, 0.5 on the hexagonal lattice with `kt = kn`) and for
+/// the accuracy of the dashpot and the tangential spring; the speed-accuracy
+/// charts in `docs/PERFORMANCE.md` show what larger fractions cost in
+/// accuracy. It is also below the packing's Gershgorin bound (0.36-0.71 of
+/// the pair bound on the packings measured), so the default step was safe
+/// on every packing measured.
 pub const DEFAULT_DT_FRACTION: Real = 0.1;
 
 #[cfg(test)]

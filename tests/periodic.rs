@@ -138,6 +138,10 @@ fn failed_step_leaves_the_state_bit_identical() {
     sc.set_motion(k, Vec2::new(1e200, 1e200), 0.0).unwrap();
     sc.compute_forces().unwrap();
     let before = snapshot(&sc);
+    // The step's stability check would refuse the step first.
+    assert_eq!(sc.step(1e300).unwrap_err(), Status::UnstableStep);
+    assert!(before == snapshot(&sc));
+    sc.set_stability_check(false);
     let e = sc.step(1e300).unwrap_err();
     assert!(
         matches!(
@@ -148,6 +152,7 @@ fn failed_step_leaves_the_state_bit_identical() {
     );
     assert!(before == snapshot(&sc));
     // Restored, the scene steps on.
+    sc.set_stability_check(true);
     sc.set_motion(k, v0, 0.0).unwrap();
     sc.step(sc.default_time_step()).unwrap();
 }

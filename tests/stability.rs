@@ -115,7 +115,13 @@ fn oscillator_stable_below_two_over_omega_and_caught_above() {
             );
         }
         for &frac in &[1.02, 1.1, 1.5] {
+            // The step's stability check refuses the first step.
             let (mut sc, w) = oscillator(integ);
+            let r = run(&mut sc, frac * 2.0 / w, 20_000);
+            assert_eq!(r, Err(Status::UnstableStep), "{integ:?} at {frac}");
+            // Without it the growing oscillation is caught as it grows.
+            let (mut sc, w) = oscillator(integ);
+            sc.set_stability_check(false);
             let r = run(&mut sc, frac * 2.0 / w, 20_000);
             assert!(
                 matches!(

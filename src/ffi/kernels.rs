@@ -667,11 +667,15 @@ pub unsafe extern "C" fn dem2d_integrate_kick(
     })
 }
 
-/// The pair critical time step for the law and the two smallest masses of
-/// `inv_mass` (one mass against a wall when there is one particle), into
-/// `*dt`: `min(2 / w_n (sqrt(1 + zeta^2) - zeta), 2 / w_t)` with
-/// `w_n^2 = kn (1/m_i + 1/m_j)`, `w_t^2 = 3 kt (1/m_i + 1/m_j)` (time).
-/// Use a fraction of it (the scene's default is 0.1).
+/// The pair (two-disk) critical time step for the law and the two smallest
+/// masses of `inv_mass` (one mass against a wall when there is one
+/// particle), into `*dt`: `min(2 / w_n (sqrt(1 + zeta^2) - zeta), 2 / w_t)`
+/// with `w_n^2 = kn (1/m_i + 1/m_j)`, `w_t^2 = 3 kt (1/m_i + 1/m_j)` (time).
+/// Use a fraction of it (the scene's default is 0.1). It is the bound of one
+/// isolated contact: a dense packing is faster (its limit is 0.5 of this on
+/// the hexagonal lattice with kt = kn, 0.50-0.71 on the packings measured),
+/// so fractions above about 0.5 are unstable there; a scene gives the
+/// packing's own bound (`dem2d_scene_packing_critical_time_step`).
 ///
 /// Errors (nothing written): NULL pointers, an empty array
 /// (`LENGTH_MISMATCH`), NaN or infinity, inverse masses `<= 0`, a bad law.

@@ -14,12 +14,14 @@
 mod boundary;
 mod kernels;
 mod scene;
+mod timestep;
 mod types;
 mod voidcell;
 mod walls;
 
 pub use kernels::*;
 pub use scene::*;
+pub use timestep::*;
 pub use types::*;
 pub use voidcell::*;
 pub use walls::*;

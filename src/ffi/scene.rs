@@ -554,8 +554,16 @@ pub unsafe extern "C" fn dem2d_scene_run(
     })
 }
 
-/// The pair critical time step of the scene (two smallest masses), into
-/// `*dt`.
+/// The pair (two-disk) critical time step of the scene, for its two
+/// smallest masses, into `*dt` (time).
+///
+/// This is the bound of one isolated contact, not of a packing: a disk with
+/// z contacts vibrates faster, and on the hexagonal lattice with kt = kn
+/// (every disk spinning the same way) the limit is half this value, so any
+/// fraction above about 0.5 of it blows up in a dense packing. For a
+/// packing use `dem2d_scene_packing_critical_time_step` (a rigorous bound
+/// on the contact network) or `dem2d_scene_packing_stability_limit` (the
+/// limit itself); this one suits a scene before its contacts form.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output

@@ -96,10 +96,15 @@ impl<'a> Scene<'a> {
 }
 
 impl<'a> Scene<'a> {
-    /// The pair critical time step of the scene: [`pair_critical_step`] for
-    /// the two smallest masses (one smallest mass against a wall when the
-    /// scene has a single disk), with the model's stiffnesses and damping
-    /// (time). Infinite for an empty scene.
+    /// The pair (two-disk) critical time step of the scene:
+    /// [`pair_critical_step`] for the two smallest masses (one smallest mass
+    /// against a wall when the scene has a single disk), with the model's
+    /// stiffnesses and damping (time). Infinite for an empty scene.
+    ///
+    /// The bound of one isolated contact: a dense packing's limit is lower
+    /// (half of it on the hexagonal lattice with `kt = kn`); see
+    /// [`Scene::packing_critical_time_step`] and
+    /// [`Scene::packing_stability_limit`].
     pub fn critical_time_step(&self) -> Real {
         let (kn, kt) = self.params.model.stiffness();
         let zeta = self.params.model.damping_ratio();
@@ -142,7 +147,7 @@ impl<'a> Scene<'a> {
     /// tangential spring sticking (time). It is a rigorous lower bound on
     /// the linear stability limit of velocity Verlet and symplectic Euler
     /// for this contact network: 0.73 of it on the hexagonal lattice with
-    /// `kt = kn`, 0.66-0.81 on the packings of `docs/ARCHITECTURE.md` ("The
+    /// `kt = kn`, 0.65-0.99 on the packings of `docs/ARCHITECTURE.md` ("The
     /// critical step of a packing"). Infinite without contacts; use
     /// [`Scene::critical_time_step`] (the pair bound) for a scene before its
     /// contacts form.
@@ -152,23 +157,7 @@ impl<'a> Scene<'a> {
     /// first ([`Scene::compute_forces`] or a step), or the contacts are
     /// those of the last evaluation.
     pub fn packing_critical_time_step(&mut self) -> Real {
-        let n = self.n;
-        let s = &mut self.s;
-        let net = Network::of_parts(
-            &s.cur.x[..n],
-            &s.stat.radius[..n],
-            &s.list,
-            &s.vals,
-            &s.wpairs,
-            &s.walls[..self.n_walls],
-            self.cell.h,
-        );
-        let w2 = gershgorin_omega_squared_split(
-            net.kn_kt(&self.params),
-            net.contacts(),
-            (&s.stat.inv_mass[..n], &s.stat.inv_inertia[..n]),
-            (&mut s.nxt.f[..n], &mut s.nxt.torque[..n]),
-        );
+        let w2 = self.gershgorin_w2();
         gershgorin_critical_step(w2, self.params.model.damping_ratio())
     }
 
