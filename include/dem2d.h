@@ -1047,9 +1047,11 @@ dem2d_status dem2d_scene_get_contacts(struct dem2d_scene *scene,
 // about 0.5 blow up there. Infinite (`INFINITY`) without contacts: use the
 // pair bound before contacts form.
 //
-// The state is not changed (the scene's step buffers serve as scratch).
-// The contacts are those of the last evaluation (a step or
-// `dem2d_scene_compute_forces`).
+// The contacts are those of the last force evaluation (the last step);
+// when the forces are stale (a new scene, or a change of particles,
+// motion, parameters or cell since) they are evaluated first, as the next
+// step would, and that evaluation's errors are returned (nothing written).
+// Otherwise the state is not changed.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output

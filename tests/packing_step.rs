@@ -205,9 +205,13 @@ fn bounds(kind: Packing, kt_ratio: Real, mu: Real) -> (Real, Real, Real) {
     let mut sc = packing(kind, kt_ratio, mu, Integrator::VelocityVerlet);
     let mut rows = vec![0.0; 3 * sc.len()];
     let g_rows = sc.packing_critical_step(&mut rows);
-    let g = sc.packing_critical_time_step();
+    let g = sc.packing_critical_time_step().unwrap();
     assert_eq!(g.to_bits(), g_rows.to_bits(), "the two Gershgorin entries");
-    (sc.critical_time_step(), g, sc.packing_stability_limit())
+    (
+        sc.critical_time_step(),
+        g,
+        sc.packing_stability_limit().unwrap(),
+    )
 }
 
 fn base_limit(kind: Packing, kt_ratio: Real, mu: Real) -> Real {

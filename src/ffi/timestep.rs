@@ -21,9 +21,11 @@ use crate::status::Status;
 /// about 0.5 blow up there. Infinite (`INFINITY`) without contacts: use the
 /// pair bound before contacts form.
 ///
-/// The state is not changed (the scene's step buffers serve as scratch).
-/// The contacts are those of the last evaluation (a step or
-/// `dem2d_scene_compute_forces`).
+/// The contacts are those of the last force evaluation (the last step);
+/// when the forces are stale (a new scene, or a change of particles,
+/// motion, parameters or cell since) they are evaluated first, as the next
+/// step would, and that evaluation's errors are returned (nothing written).
+/// Otherwise the state is not changed.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -46,7 +48,7 @@ pub unsafe extern "C" fn dem2d_scene_packing_critical_time_step(
         unsafe {
             let s = handle(scene)?;
             let d = out(dt)?;
-            *d = s.packing_critical_time_step();
+            *d = s.packing_critical_time_step()?;
         }
         Ok(())
     })
@@ -80,7 +82,7 @@ pub unsafe extern "C" fn dem2d_scene_packing_stability_limit(
         unsafe {
             let s = handle(scene)?;
             let d = out(dt)?;
-            *d = s.packing_stability_limit();
+            *d = s.packing_stability_limit()?;
         }
         Ok(())
     })

@@ -2,6 +2,7 @@
 
 use super::Scene;
 use crate::geom::{cross, shift_vec, sqrt, Mat2, Real, Vec2};
+use crate::status::Result;
 use crate::timestep::{
     gershgorin_critical_step, gershgorin_omega_squared, gershgorin_omega_squared_split,
     lanczos_omega_squared, pair_critical_step, NetworkContact, DEFAULT_DT_FRACTION,
@@ -152,13 +153,21 @@ impl<'a> Scene<'a> {
     /// [`Scene::critical_time_step`] (the pair bound) for a scene before its
     /// contacts form.
     ///
-    /// Takes `&mut self` only for scratch (the buffers the next step
-    /// overwrites anyway): the state is not changed. Evaluate the forces
-    /// first ([`Scene::compute_forces`] or a step), or the contacts are
-    /// those of the last evaluation.
-    pub fn packing_critical_time_step(&mut self) -> Real {
+    /// The contacts are those of the last force evaluation; when the forces
+    /// are stale (after a change of particles, motion, parameters or cell)
+    /// they are evaluated first, as the next step would
+    /// ([`Scene::compute_forces`], whose errors this returns). Otherwise the
+    /// state is not changed: `&mut self` is for scratch (the buffers the
+    /// next step overwrites anyway).
+    pub fn packing_critical_time_step(&mut self) -> Result<Real> {
+        if !self.forces_valid {
+            self.compute_forces()?;
+        }
         let w2 = self.gershgorin_w2();
-        gershgorin_critical_step(w2, self.params.model.damping_ratio())
+        Ok(gershgorin_critical_step(
+            w2,
+            self.params.model.damping_ratio(),
+        ))
     }
 
     /// The linear stability limit of the contact network of the last
@@ -170,11 +179,17 @@ impl<'a> Scene<'a> {
     /// 0.1 % of it on the lattices and packings measured: steps above it are
     /// unstable while the network holds, steps below it may be stable. Costs
     /// about [`crate::timestep::LANCZOS_STEPS`] passes over the contacts.
-    /// Infinite without contacts. Scratch and evaluation as for
+    /// Infinite without contacts. Scratch, evaluation and errors as for
     /// [`Scene::packing_critical_time_step`].
-    pub fn packing_stability_limit(&mut self) -> Real {
+    pub fn packing_stability_limit(&mut self) -> Result<Real> {
+        if !self.forces_valid {
+            self.compute_forces()?;
+        }
         let w2 = self.lanczos_w2();
-        gershgorin_critical_step(w2, self.params.model.damping_ratio())
+        Ok(gershgorin_critical_step(
+            w2,
+            self.params.model.damping_ratio(),
+        ))
     }
 
     /// The Lanczos estimate of `w_max^2` of the last evaluation's network.
