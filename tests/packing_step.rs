@@ -386,3 +386,85 @@ fn table_of_bounds_against_measured_limits() {
         }
     }
 }
+
+/// What the step's check costs: the polydisperse packing sheared (so that
+/// the pair list is rebuilt), 20 000 steps with the check on and off, at
+/// the default step (below the Gershgorin bound: one pass per rebuild) and
+/// at 0.9 of the limit (above it: the Lanczos estimate, reused while the
+/// bound holds). The same bits either way.
+/// `cargo test --release --test packing_step -- --ignored cost --nocapture`.
+#[test]
+#[ignore]
+fn cost_of_the_stability_check() {
+    let base = packing(Packing::Polydisperse, 1.0, 0.5, Integrator::VelocityVerlet);
+    let limit = base_limit(Packing::Polydisperse, 1.0, 0.5);
+    for (name, dt) in [
+        ("0.1 x pair", 0.1 * base.critical_time_step()),
+        ("0.9 x limit", 0.9 * limit),
+    ] {
+        let mut times = Vec::new();
+        let mut states = Vec::new();
+        for on in [false, true, false, true] {
+            let mut sc = packing(Packing::Polydisperse, 1.0, 0.5, Integrator::VelocityVerlet);
+            let mut p = *sc.params();
+            p.skin = 0.05;
+            sc.set_params(p).unwrap();
+            sc.set_velocity_gradient(dem2d::geom::Mat2::new(0.0, 0.02, 0.0, 0.0))
+                .unwrap();
+            sc.set_stability_check(on);
+            let t = std::time::Instant::now();
+            let r = sc.run(dt, 20_000).unwrap();
+            times.push((on, t.elapsed().as_secs_f64(), r.rebuilds));
+            states.push(sc.positions().to_vec());
+        }
+        assert!(
+            states.iter().all(|s| *s == states[0]),
+            "{name}: bits differ"
+        );
+        println!("{name}: (check, seconds, rebuilds) {times:?}");
+    }
+}
+
+/// The detector's behaviour on the lattice at each factor of the
+/// measured limit: the checked step's outcome, and unchecked, the kinetic
+/// energy after 20 000 steps (and its largest value on the way) over its
+/// start, and how many of those steps returned an error.
+/// `cargo test --release --test packing_step -- --ignored factors --nocapture`.
+#[test]
+#[ignore]
+fn detector_at_factors_of_the_limit() {
+    let limit = measured_limit(Packing::Hexagonal, 1.0, 0.5);
+    let scale = (mass() / KN).sqrt();
+    println!("measured limit {:.5} sqrt(m / kn)", limit / scale);
+    println!(
+        "| dt / limit | checked step | unchecked: KE end / start | KE max / start | failed steps |"
+    );
+    println!("| --- | --- | --- | --- | --- |");
+    for f in [0.97, 1.03, 1.1, 1.8] {
+        let mut sc = packing(Packing::Hexagonal, 1.0, 0.5, Integrator::VelocityVerlet);
+        let checked = checked_run(&mut sc, f * limit, 20_000);
+        let done = sc.steps();
+        let mut sc = packing(Packing::Hexagonal, 1.0, 0.5, Integrator::VelocityVerlet);
+        let ke = |sc: &Scene| {
+            let (t, r) = sc.kinetic_energy();
+            t + r
+        };
+        let e0 = ke(&sc);
+        let (mut worst, mut failed): (Real, usize) = (0.0, 0);
+        for _ in 0..1000 {
+            if sc.run(f * limit, 20).is_err() {
+                failed += 1;
+            }
+            worst = worst.max(ke(&sc) / e0);
+        }
+        println!(
+            "| {f} | {} | {:.2e} | {:.2e} | {failed} of 1000 runs of 20 |",
+            match checked {
+                Ok(()) => "Ok (20 000 steps)".to_string(),
+                Err(e) => format!("{e:?} after {done} steps"),
+            },
+            ke(&sc) / e0,
+            worst
+        );
+    }
+}

@@ -39,6 +39,9 @@ struct Trial {
     stable: bool,
     /// Largest energy ratio seen (perturbation energy over its start).
     ratio: Real,
+    /// Whether the step's stability check refuses `dt` at the start (the
+    /// trial itself runs with the check off, to measure the dynamics).
+    detected: bool,
 }
 
 /// Bisection on `frac` between a stable `lo` and an unstable `hi`
@@ -120,6 +123,8 @@ fn osc_trial(integ: Integrator, frac: Real, steps: u64) -> Result<Trial, String>
     let (mut sc, w) = oscillator(integ, 1e-5)?;
     let dt = frac * 2.0 / w;
     sc.compute_forces().map_err(err("oscillator"))?;
+    let detected = dt > sc.packing_stability_limit().map_err(err("oscillator"))?;
+    sc.set_stability_check(false);
     let e0 = osc_energy(&sc);
     let mut ratio: Real = 1.0;
     for _ in 0..steps {
@@ -128,6 +133,7 @@ fn osc_trial(integ: Integrator, frac: Real, steps: u64) -> Result<Trial, String>
                 frac,
                 stable: false,
                 ratio,
+                detected,
             });
         }
         ratio = ratio.max(osc_energy(&sc) / e0);
@@ -136,6 +142,7 @@ fn osc_trial(integ: Integrator, frac: Real, steps: u64) -> Result<Trial, String>
         frac,
         stable: true,
         ratio,
+        detected,
     })
 }
 
@@ -230,10 +237,12 @@ fn packing_trial(
 ) -> Result<Trial, String> {
     let mut sc = pk.scene(packing_params(integ), 1, true)?;
     sc.compute_forces().map_err(err("packing"))?;
+    let dt = frac * dt_theory;
+    let detected = dt > sc.packing_stability_limit().map_err(err("packing"))?;
+    sc.set_stability_check(false);
     let u0 = sc.elastic_energy();
     let (t0, r0) = sc.kinetic_energy();
     let k0 = t0 + r0;
-    let dt = frac * dt_theory;
     let mut ratio: Real = 1.0;
     for k in 0..steps {
         if sc.step(dt).is_err() {
@@ -241,6 +250,7 @@ fn packing_trial(
                 frac,
                 stable: false,
                 ratio,
+                detected,
             });
         }
         if k % 10 == 0 {
@@ -252,6 +262,7 @@ fn packing_trial(
                     frac,
                     stable: false,
                     ratio,
+                    detected,
                 });
             }
         }
@@ -260,6 +271,7 @@ fn packing_trial(
         frac,
         stable: true,
         ratio,
+        detected,
     })
 }
 
@@ -279,13 +291,21 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
         "dt_over_theory",
         "stable",
         "max_energy_ratio",
+        "detected",
     ]);
     let mut all_trials: Vec<(String, Vec<Trial>)> = Vec::new();
     // 1. The oscillator.
     for integ in [Integrator::VelocityVerlet, Integrator::SymplecticEuler] {
         let (lim, tr) = bisect(0.9, 1.1, iters, |f| osc_trial(integ, f, osc_steps))?;
         for t in &tr {
-            trials_t.push(row!["oscillator", integ.name(), t.frac, t.stable, t.ratio]);
+            trials_t.push(row![
+                "oscillator",
+                integ.name(),
+                t.frac,
+                t.stable,
+                t.ratio,
+                t.detected
+            ]);
         }
         b.rows
             .push(("oscillator".into(), integ.name().into(), 2.0 * lim, 2.0));
@@ -344,6 +364,7 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
     let dt_normal = 2.0 / w2_n.sqrt();
     let mut rows = vec![0.0; 3 * sc.len()];
     let dt_gersh = sc.packing_critical_step(&mut rows);
+    let dt_lanczos = sc.packing_stability_limit().map_err(err("packing"))?;
     let dt_pair = sc.critical_time_step();
     let z = 2.0 * stiff.contacts.len() as Real / sc.len() as Real;
     let mut pack = Table::new(&[
@@ -356,6 +377,7 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
         "ratio_measured_over_theory",
         "dt_theory_normal_springs_only",
         "dt_gershgorin",
+        "dt_lanczos",
         "dt_pair",
         "power_iterations",
     ]);
@@ -364,7 +386,14 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
             packing_trial(&pk, integ, dt_theory, f, steps)
         })?;
         for t in &tr {
-            trials_t.push(row!["packing", integ.name(), t.frac, t.stable, t.ratio]);
+            trials_t.push(row![
+                "packing",
+                integ.name(),
+                t.frac,
+                t.stable,
+                t.ratio,
+                t.detected
+            ]);
         }
         pack.push(row![
             integ.name(),
@@ -376,6 +405,7 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
             lim,
             dt_normal,
             dt_gersh,
+            dt_lanczos,
             dt_pair,
             it,
         ]);
@@ -511,7 +541,30 @@ fn chart(
                 .collect(),
             Marker::Cross,
         ));
+        p3.series.push(Series::points(
+            "",
+            COLORS[k],
+            tr.iter()
+                .filter(|t| t.detected)
+                .map(|t| (t.frac, t.ratio.max(1.0)))
+                .collect(),
+            Marker::Ring,
+        ));
     }
+    let missed = trials
+        .iter()
+        .flat_map(|(_, tr)| tr)
+        .filter(|t| !t.stable && !t.detected)
+        .count();
+    let false_alarms = trials
+        .iter()
+        .flat_map(|(_, tr)| tr)
+        .filter(|t| t.stable && t.detected)
+        .count();
+    p3.notes.push(format!(
+        "dot stable, cross unstable, ring refused by the step's stability check \
+         ({missed} unstable not refused, {false_alarms} stable refused)"
+    ));
     p3.vlines.push((1.0, "theory".into()));
     p3.notes.push("dots stable, crosses unstable".into());
     figure(
