@@ -167,7 +167,7 @@ pub fn gershgorin_critical_step(omega_squared: Real, zeta: Real) -> Real {
 pub type NetworkContact = (usize, Option<usize>, crate::geom::Vec2, Real, Real);
 
 /// Most Lanczos iterations of [`lanczos_omega_squared`].
-pub const LANCZOS_STEPS: usize = 48;
+pub const LANCZOS_STEPS: usize = 32;
 
 /// Mass-scaled gradients of one contact's normal and tangential relative
 /// displacement over the dofs `(x_i, y_i, th_i, x_j, y_j, th_j)`.

@@ -56,7 +56,7 @@ pub unsafe extern "C" fn dem2d_scene_packing_critical_time_step(
 
 /// The linear stability limit of the contact network of the last force
 /// evaluation, into `*dt` (time): `2 / w_max (sqrt(1 + zeta^2) - zeta)`
-/// with `w_max^2` the Lanczos estimate (48 iterations) of the largest
+/// with `w_max^2` the Lanczos estimate (32 iterations) of the largest
 /// eigenvalue of the mass-scaled stiffness matrix, every tangential spring
 /// sticking.
 ///
@@ -64,7 +64,7 @@ pub unsafe extern "C" fn dem2d_scene_packing_critical_time_step(
 /// above it (within 0.1 % on the lattices and packings measured): a step
 /// above it blows up while the network holds; a step below it is not
 /// guaranteed stable (use `dem2d_scene_packing_critical_time_step` for
-/// that). It costs about 48 passes over the contacts. Infinite
+/// that). It costs about 32 passes over the contacts. Infinite
 /// (`INFINITY`) without contacts. State, evaluation, ownership and
 /// threads as for `dem2d_scene_packing_critical_time_step`.
 ///
@@ -99,7 +99,7 @@ pub unsafe extern "C" fn dem2d_scene_packing_stability_limit(
 /// after each pair-list rebuild and whenever `dt` changes: first against
 /// the Gershgorin bound (one pass over the contacts), and only a step above
 /// that bound against the Lanczos estimate (reused while the Gershgorin
-/// bound moves by less than 1 %, for up to 1000 steps). Contacts that form
+/// bound moves by less than 5 %, for up to 1000 steps). Contacts that form
 /// between two rebuilds are seen at the next one. Forward Euler is not
 /// checked. A dense packing above its limit otherwise blows up silently:
 /// Coulomb sliding caps the growth and no overlap or finiteness check

@@ -43,7 +43,7 @@ pub struct StepStats {
 
 /// The state of the step's stability check: what was last checked and the
 /// last Lanczos estimate, reused while the contact network's Gershgorin
-/// bound stays within 1 % of the value it had then, for up to
+/// bound stays within 5 % of the value it had then, for up to
 /// [`StabilityCheck::REUSE_STEPS`] steps.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct StabilityCheck {
@@ -187,7 +187,7 @@ impl<'a> Scene<'a> {
     /// bound ([`Scene::packing_critical_time_step`], one pass over the
     /// contacts), and only a step above that bound against the Lanczos
     /// estimate of the limit ([`Scene::packing_stability_limit`], reused
-    /// while the Gershgorin bound moves by less than 1 % for up to 1000
+    /// while the Gershgorin bound moves by less than 5 % for up to 1000
     /// steps). Contacts that form between two rebuilds are seen at the
     /// next one. Forward Euler, unstable at every step, is not checked.
     pub fn set_stability_check(&mut self, on: bool) {
@@ -218,7 +218,7 @@ impl<'a> Scene<'a> {
             return Ok(());
         }
         let fresh = c.w2_lanczos.is_finite()
-            && (g2 - c.w2_gershgorin).abs() <= 0.01 * c.w2_gershgorin
+            && (g2 - c.w2_gershgorin).abs() <= 0.05 * c.w2_gershgorin
             && self.steps - c.at_step < StabilityCheck::REUSE_STEPS;
         let w2 = if fresh {
             c.w2_lanczos
