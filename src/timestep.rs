@@ -328,7 +328,7 @@ where
         pr[k] = 0.0;
     }
     let norm = sqrt(dot((qt, qr), (qt, qr)));
-    if !(norm > 0.0) {
+    if norm.is_nan() || norm <= 0.0 {
         return 0.0;
     }
     for k in 0..n {
@@ -361,7 +361,7 @@ where
         alpha[step] = a;
         beta[step] = b;
         len = step + 1;
-        if !(b > 1e-12 * a.abs()) {
+        if b.is_nan() || b <= 1e-12 * a.abs() {
             break;
         }
         core::mem::swap(&mut pt, &mut qt);

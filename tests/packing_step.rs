@@ -159,7 +159,7 @@ fn blows_up(sc: &mut Scene, dt: Real, steps: usize) -> bool {
     };
     let e0 = ke(sc);
     for _ in 0..steps / 20 {
-        if sc.run(dt, 20).is_err() || !(ke(sc) < 1e3 * e0) {
+        if sc.run(dt, 20).is_err() || ke(sc).is_nan() || ke(sc) >= 1e3 * e0 {
             return true;
         }
     }
