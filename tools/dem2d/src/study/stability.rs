@@ -419,6 +419,8 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
     }
     pack.write(&o.out, "stability_packing.csv")?;
     trials_t.write(&o.out, "stability_trials.csv")?;
+    let map = packing_map(o, &pk, steps)?;
+    log.line("packing map done");
     let mut bt = Table::new(&["system", "integrator", "measured", "theory", "ratio"]);
     for (s, i, m, t) in &b.rows {
         bt.push(row![s.clone(), i.clone(), *m, *t, m / t]);
@@ -455,7 +457,125 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
         dt_gersh / dt_theory,
         dt_pair / dt_theory,
     ));
-    chart(o, &b, &fe_pts, &all_trials)
+    let refused_ok = map
+        .iter()
+        .filter(|m| m.trial.detected == !m.trial.stable)
+        .count();
+    log.note(&format!(
+        "  packing map: {} runs over dt / limit, kt / kn and mu; the step's check refused exactly the unstable ones in {refused_ok}",
+        map.len()
+    ));
+    chart(o, &b, &fe_pts, &all_trials, &map)
+}
+
+/// One point of the packing stability map.
+struct MapPoint {
+    kt_ratio: Real,
+    mu: Real,
+    /// dt over the packing's Gershgorin bound.
+    over_gershgorin: Real,
+    trial: Trial,
+}
+
+/// The stability map of the dense packing: velocity Verlet at factors of
+/// the Lanczos limit of its contact network, for kt / kn of 0, 0.5 and 1
+/// and friction 0.1 and 0.5; each run with the step's check off (stable or
+/// not) and whether the check would refuse it. Writes
+/// `stability_map.csv`. A run is unstable when a step fails or the
+/// kinetic energy passes 100 times its start.
+fn packing_map(o: &Opts, pk: &Packing, steps: u64) -> Result<Vec<MapPoint>, String> {
+    let factors: &[Real] = if o.quick {
+        &[0.97, 1.03, 1.8]
+    } else {
+        &[0.5, 0.9, 0.97, 1.03, 1.1, 1.8]
+    };
+    let mut t = Table::new(&[
+        "kt_over_kn",
+        "mu",
+        "coordination",
+        "dt_over_limit",
+        "dt_over_gershgorin",
+        "stable",
+        "detected",
+        "max_energy_ratio",
+    ]);
+    let mut pts = Vec::new();
+    for (kt_ratio, mu) in [(0.0, 0.0), (0.5, 0.1), (0.5, 0.5), (1.0, 0.1), (1.0, 0.5)] {
+        let model = if kt_ratio > 0.0 {
+            ContactModel::LinearCoulomb(dem2d::contact::LinearCoulomb {
+                kn: samples::KN,
+                kt: kt_ratio * samples::KN,
+                mu,
+                damping_ratio: 0.0,
+            })
+        } else {
+            samples::frictionless(0.0)
+        };
+        let params = samples::params(model, 0.0);
+        let mut sc = pk.scene(params, 1, true)?;
+        sc.compute_forces().map_err(err("packing map"))?;
+        let limit = sc.packing_stability_limit().map_err(err("packing map"))?;
+        let gersh = sc
+            .packing_critical_time_step()
+            .map_err(err("packing map"))?;
+        let z = sc.coordination();
+        for &f in factors {
+            let dt = f * limit;
+            let tr = map_trial(pk, params, dt, steps)?;
+            let trial = Trial { frac: f, ..tr };
+            t.push(row![
+                kt_ratio,
+                mu,
+                z,
+                f,
+                dt / gersh,
+                trial.stable,
+                trial.detected,
+                trial.ratio
+            ]);
+            pts.push(MapPoint {
+                kt_ratio,
+                mu,
+                over_gershgorin: dt / gersh,
+                trial,
+            });
+        }
+    }
+    t.write(&o.out, "stability_map.csv")?;
+    Ok(pts)
+}
+
+/// One run of the map: as [`packing_trial`] with the given parameters.
+fn map_trial(pk: &Packing, params: StepParams, dt: Real, steps: u64) -> Result<Trial, String> {
+    let mut sc = pk.scene(params, 1, true)?;
+    sc.compute_forces().map_err(err("packing map"))?;
+    let detected = dt > sc.packing_stability_limit().map_err(err("packing map"))?;
+    sc.set_stability_check(false);
+    let (t0, r0) = sc.kinetic_energy();
+    let k0 = t0 + r0;
+    let mut ratio: Real = 1.0;
+    let mut stable = true;
+    for _ in 0..steps / 10 {
+        if sc.run(dt, 10).is_err() {
+            stable = false;
+            break;
+        }
+        let (t, r) = sc.kinetic_energy();
+        ratio = ratio.max((t + r) / k0);
+        // A stable run stays within a few times its start; Coulomb
+        // sliding caps a blow-up at a friction-dependent level (about
+        // 2e3 times the start at mu = 0.1, far more at mu = 0.5).
+        if ratio.is_nan() || ratio >= 1e2 {
+            stable = false;
+            break;
+        }
+    }
+    Ok(Trial {
+        frac: 0.0,
+        stable,
+        ratio,
+        detected,
+    })
 }
 
 fn chart(
@@ -463,6 +583,7 @@ fn chart(
     b: &Boundaries,
     fe: &[(Real, Real, Real)],
     trials: &[(String, Vec<Trial>)],
+    map: &[MapPoint],
 ) -> Result<(), String> {
     let mut p1 = Panel::new(
         "Measured / theoretical stability limit",
@@ -566,12 +687,49 @@ fn chart(
          ({missed} unstable not refused, {false_alarms} stable refused)"
     ));
     p3.vlines.push((1.0, "theory".into()));
-    p3.notes.push("dots stable, crosses unstable".into());
+    let mut p4 = Panel::new(
+        "Dense packing: dt over its Gershgorin bound (velocity Verlet)",
+        Axis::lin("dt / packing Gershgorin bound"),
+        Axis::log("max kinetic energy / initial"),
+    );
+    let cases = [(0.0, 0.0), (0.5, 0.1), (0.5, 0.5), (1.0, 0.1), (1.0, 0.5)];
+    for (k, (kt, mu)) in cases.iter().enumerate() {
+        let of = |keep: &dyn Fn(&Trial) -> bool| -> Vec<(f64, f64)> {
+            map.iter()
+                .filter(|m| m.kt_ratio == *kt && m.mu == *mu && keep(&m.trial))
+                .map(|m| (m.over_gershgorin, m.trial.ratio.max(1.0)))
+                .collect()
+        };
+        p4.series.push(Series::points(
+            &format!("kt/kn {kt}, mu {mu}"),
+            COLORS[k],
+            of(&|t| t.stable),
+            Marker::Dot,
+        ));
+        p4.series.push(Series::points(
+            "",
+            COLORS[k],
+            of(&|t| !t.stable),
+            Marker::Cross,
+        ));
+        p4.series.push(Series::points(
+            "",
+            COLORS[k],
+            of(&|t| t.detected),
+            Marker::Ring,
+        ));
+    }
+    p4.vlines.push((1.0, "Gershgorin".into()));
+    p4.notes.push(
+        "dot stable, cross unstable, ring refused by the step's check; dt at 0.5-1.8 of each network's limit"
+            .into(),
+    );
+    p4.legend_low = true;
     figure(
         &o.out.join("stability.svg"),
         "Stability boundaries: measured by bisection on dt against theory",
-        &[p1, p2, p3],
-        3,
+        &[p1, p2, p3, p4],
+        2,
         560,
         460,
     )
