@@ -71,6 +71,9 @@ fn pair(integ: Integrator, zeta: Real, frac: Real, phase: Real) -> Result<Pair, 
         Cell::periodic_rect(20.0, 20.0),
     )
     .map_err(err("two-disk scene"))?;
+    // The sweep measures what happens past the limit: the step's stability
+    // check, which would refuse such steps, is off (as in the stability part).
+    sc.set_stability_check(false);
     let m = PI * R * R;
     let w = (KN / (0.5 * m)).sqrt();
     // The critical step of this pair, as the scene computes it (the
@@ -381,6 +384,8 @@ fn gas_scene(n: usize, integ: Integrator) -> Result<Scene<'static>, String> {
         Cell::periodic_rect(side, side),
     )
     .map_err(err("gas scene"))?;
+    // As for the pair: the sweep runs past the limit with the check off.
+    sc.set_stability_check(false);
     let mut v = vec![Vec2::zeros(); n];
     super::samples::randomise(&mut v, 11);
     for (k, r) in radii.iter().enumerate() {

@@ -71,6 +71,10 @@ fn run_one(pk: &Packing, s: &Setting, final_strain: Real) -> Result<Curve, Strin
     let mut p = samples::params(samples::coulomb(0.5, ZETA), s.local);
     p.integrator = s.integ;
     let mut sc = pk.scene(p, 1, false)?;
+    // The dt sweep runs up to and past the packing's limit to show what
+    // happens there (runs that do not settle, then blow up): the step's
+    // stability check, which would refuse those steps, is off.
+    sc.set_stability_check(false);
     sc.compute_forces().map_err(super::err("biaxial sample"))?;
     let dt = s.dt_fraction * sc.critical_time_step();
     let program = Biaxial {
