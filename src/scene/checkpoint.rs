@@ -407,6 +407,9 @@ impl<'a> Scene<'a> {
         self.steps = steps;
         self.forces_valid = flags & 1 != 0;
         self.list_valid = flags & 2 != 0;
+        // Another network: the step's stability check starts afresh (its
+        // state is not part of the checkpoint; it changes no bit).
+        self.stability.reset();
         self.last = last;
         self.n = n;
         self.n_walls = nw;

@@ -672,19 +672,26 @@ fn chart(
             Marker::Ring,
         ));
     }
-    let missed = trials
+    let missed: Vec<Real> = trials
         .iter()
         .flat_map(|(_, tr)| tr)
         .filter(|t| !t.stable && !t.detected)
-        .count();
-    let false_alarms = trials
+        .map(|t| (t.frac - 1.0).abs())
+        .collect();
+    let missed_within = missed.iter().copied().fold(0.0, Real::max);
+    let alarms: Vec<Real> = trials
         .iter()
         .flat_map(|(_, tr)| tr)
         .filter(|t| t.stable && t.detected)
-        .count();
+        .map(|t| (t.frac - 1.0).abs())
+        .collect();
+    let within = alarms.iter().copied().fold(0.0, Real::max);
+    p3.notes
+        .push("dot stable, cross unstable, ring refused by the step's check".into());
     p3.notes.push(format!(
-        "dot stable, cross unstable, ring refused by the step's stability check \
-         ({missed} unstable not refused, {false_alarms} stable refused)"
+        "{} unstable passed (within {missed_within:.1e} of the limit), {} stable refused (within {within:.1e})",
+        missed.len(),
+        alarms.len()
     ));
     p3.vlines.push((1.0, "theory".into()));
     let mut p4 = Panel::new(
@@ -720,10 +727,10 @@ fn chart(
         ));
     }
     p4.vlines.push((1.0, "Gershgorin".into()));
-    p4.notes.push(
-        "dot stable, cross unstable, ring refused by the step's check; dt at 0.5-1.8 of each network's limit"
-            .into(),
-    );
+    p4.notes
+        .push("dot stable, cross unstable, ring refused by the step's check".into());
+    p4.notes
+        .push("dt at 0.5-1.8 of each network's limit".into());
     p4.legend_low = true;
     figure(
         &o.out.join("stability.svg"),
