@@ -411,4 +411,48 @@ mod tests {
                 < pair_critical_step(1.0, 0.0, 0.0, 1.0, 1.0)
         );
     }
+
+    #[test]
+    fn one_contact_bounds_are_the_pair_bound() {
+        use crate::geom::Vec2;
+        // Two unit disks (m = 1, I = 1/2, r = 1) touching along a slanted
+        // normal: w^2 = 2 kn / m (normal) and 6 kt / m (tangential).
+        let n = Vec2::new(0.6, 0.8);
+        let contact = || core::iter::once((0usize, Some(1usize), n, 1.0, 1.0));
+        let (im, ii) = ([1.0, 1.0], [2.0, 2.0]);
+        for (kn, kt) in [(1.0, 1.0), (1.0, 0.0), (1.0, 0.2)] {
+            let exact = Real::max(2.0 * kn, 6.0 * kt);
+            let (mut qt, mut qr) = ([Vec2::zeros(); 2], [0.0; 2]);
+            let (mut pt, mut pr) = ([Vec2::zeros(); 2], [0.0; 2]);
+            let l = lanczos_omega_squared(
+                (kn, kt),
+                contact,
+                (&im, &ii),
+                (&mut qt, &mut qr),
+                (&mut pt, &mut pr),
+            );
+            assert!(
+                (l - exact).abs() < 1e-12 * exact,
+                "{kn} {kt}: {l} vs {exact}"
+            );
+            let mut rows = [0.0; 6];
+            let g = gershgorin_omega_squared(kn, kt, contact(), &im, &ii, &mut rows);
+            let gs =
+                gershgorin_omega_squared_split((kn, kt), contact(), (&im, &ii), (&mut pt, &mut pr));
+            assert_eq!(g.to_bits(), gs.to_bits());
+            assert!(g >= exact * (1.0 - 1e-12), "{kn} {kt}: {g} < {exact}");
+            let dt = pair_critical_step(kn, kt, 0.0, 1.0, 1.0);
+            assert!((stability_limit(l, 0.0) / dt - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn tridiagonal_largest_eigenvalue() {
+        // [[2, 1], [1, 2]]: 3 and 1; the 1x1 case; a path graph of 5
+        // (eigenvalues 2 - 2 cos(k pi / 6)), largest 2 + sqrt(3).
+        assert!((tridiagonal_max_eigenvalue(&[2.0, 2.0], &[1.0]) - 3.0).abs() < 1e-14);
+        assert_eq!(tridiagonal_max_eigenvalue(&[4.0], &[]), 4.0);
+        let l = tridiagonal_max_eigenvalue(&[2.0; 5], &[-1.0; 4]);
+        assert!((l - (2.0 + (3.0 as Real).sqrt())).abs() < 1e-13, "{l}");
+    }
 }
