@@ -572,7 +572,7 @@ fn summary(sf: &SceneFile, o: &Loading, wall: f64) -> String {
     let _ = writeln!(s, "# dem2d run summary");
     let _ = writeln!(
         s,
-        "disks {} (sample D50 {:.4}), dt = {:.4e} = {} of the critical step {:.4e}",
+        "disks {} (sample D50 {:.4}), dt = {:.4e} = {} of the pair critical step {:.4e}",
         sf.particles.count, o.d50, o.dt, sf.integration.dt_fraction, o.dt_critical
     );
     let c = &o.compacted;

@@ -69,7 +69,11 @@ pub struct Contact {
 pub struct Integration {
     /// `velocity-verlet`, `symplectic-euler` or `forward-euler`.
     pub integrator: String,
-    /// Time step as a fraction of the critical step.
+    /// Time step as a fraction of the pair (two-disk) critical step. A
+    /// dense packing's own limit is 0.50-0.71 of that step (0.5 on the
+    /// hexagonal lattice with kt = kn): a step above the packing's limit
+    /// fails the run with "step above the contact network's stability
+    /// limit" (the step's stability check) instead of blowing up silently.
     pub dt_fraction: f64,
     /// PFC-style local damping coefficient (0 to 1).
     pub local_damping: f64,

@@ -165,7 +165,9 @@ pub struct Equilibrium {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Integration {
-    /// Time step as a fraction of the pair critical step.
+    /// Time step as a fraction of the pair critical step (a dense
+    /// packing's own limit is 0.50-0.71 of it; a step above the limit
+    /// fails the run through the step's stability check).
     pub dt_fraction: f64,
     /// Local damping of consolidation and shearing (paper: local damping,
     /// PFC's default 0.7).
