@@ -459,7 +459,7 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
     ));
     let refused_ok = map
         .iter()
-        .filter(|m| m.trial.detected == !m.trial.stable)
+        .filter(|m| m.trial.detected != m.trial.stable)
         .count();
     log.note(&format!(
         "  packing map: {} runs over dt / limit, kt / kn and mu; the step's check refused exactly the unstable ones in {refused_ok}",
