@@ -21,6 +21,7 @@ mod evaluate;
 mod fabric;
 mod kernels;
 mod scene;
+mod timestep;
 mod types;
 mod voidcell;
 mod walls;
@@ -30,6 +31,7 @@ pub use evaluate::*;
 pub use fabric::*;
 pub use kernels::*;
 pub use scene::*;
+pub use timestep::*;
 pub use types::*;
 pub use voidcell::*;
 pub use walls::*;
@@ -112,6 +114,7 @@ pub extern "C" fn dem2d_status_str(status: i32) -> *const core::ffi::c_char {
         Unsupported => "not supported by this build",
         NotConverged => "step cap reached before the criterion was met",
         StepTooLarge => "step moves particles beyond the skin (state restored)",
+        UnstableStep => "step above the contact network's stability limit (state restored)",
     );
     p as *const core::ffi::c_char
 }

@@ -39,6 +39,9 @@ struct Trial {
     stable: bool,
     /// Largest energy ratio seen (perturbation energy over its start).
     ratio: Real,
+    /// Whether the step's stability check refuses `dt` at the start (the
+    /// trial itself runs with the check off, to measure the dynamics).
+    detected: bool,
 }
 
 /// Bisection on `frac` between a stable `lo` and an unstable `hi`
@@ -120,6 +123,8 @@ fn osc_trial(integ: Integrator, frac: Real, steps: u64) -> Result<Trial, String>
     let (mut sc, w) = oscillator(integ, 1e-5)?;
     let dt = frac * 2.0 / w;
     sc.compute_forces().map_err(err("oscillator"))?;
+    let detected = dt > sc.packing_stability_limit().map_err(err("oscillator"))?;
+    sc.set_stability_check(false);
     let e0 = osc_energy(&sc);
     let mut ratio: Real = 1.0;
     for _ in 0..steps {
@@ -128,6 +133,7 @@ fn osc_trial(integ: Integrator, frac: Real, steps: u64) -> Result<Trial, String>
                 frac,
                 stable: false,
                 ratio,
+                detected,
             });
         }
         ratio = ratio.max(osc_energy(&sc) / e0);
@@ -136,6 +142,7 @@ fn osc_trial(integ: Integrator, frac: Real, steps: u64) -> Result<Trial, String>
         frac,
         stable: true,
         ratio,
+        detected,
     })
 }
 
@@ -230,10 +237,12 @@ fn packing_trial(
 ) -> Result<Trial, String> {
     let mut sc = pk.scene(packing_params(integ), 1, true)?;
     sc.compute_forces().map_err(err("packing"))?;
+    let dt = frac * dt_theory;
+    let detected = dt > sc.packing_stability_limit().map_err(err("packing"))?;
+    sc.set_stability_check(false);
     let u0 = sc.elastic_energy();
     let (t0, r0) = sc.kinetic_energy();
     let k0 = t0 + r0;
-    let dt = frac * dt_theory;
     let mut ratio: Real = 1.0;
     for k in 0..steps {
         if sc.step(dt).is_err() {
@@ -241,6 +250,7 @@ fn packing_trial(
                 frac,
                 stable: false,
                 ratio,
+                detected,
             });
         }
         if k % 10 == 0 {
@@ -252,6 +262,7 @@ fn packing_trial(
                     frac,
                     stable: false,
                     ratio,
+                    detected,
                 });
             }
         }
@@ -260,6 +271,7 @@ fn packing_trial(
         frac,
         stable: true,
         ratio,
+        detected,
     })
 }
 
@@ -279,13 +291,21 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
         "dt_over_theory",
         "stable",
         "max_energy_ratio",
+        "detected",
     ]);
     let mut all_trials: Vec<(String, Vec<Trial>)> = Vec::new();
     // 1. The oscillator.
     for integ in [Integrator::VelocityVerlet, Integrator::SymplecticEuler] {
         let (lim, tr) = bisect(0.9, 1.1, iters, |f| osc_trial(integ, f, osc_steps))?;
         for t in &tr {
-            trials_t.push(row!["oscillator", integ.name(), t.frac, t.stable, t.ratio]);
+            trials_t.push(row![
+                "oscillator",
+                integ.name(),
+                t.frac,
+                t.stable,
+                t.ratio,
+                t.detected
+            ]);
         }
         b.rows
             .push(("oscillator".into(), integ.name().into(), 2.0 * lim, 2.0));
@@ -344,6 +364,7 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
     let dt_normal = 2.0 / w2_n.sqrt();
     let mut rows = vec![0.0; 3 * sc.len()];
     let dt_gersh = sc.packing_critical_step(&mut rows);
+    let dt_lanczos = sc.packing_stability_limit().map_err(err("packing"))?;
     let dt_pair = sc.critical_time_step();
     let z = 2.0 * stiff.contacts.len() as Real / sc.len() as Real;
     let mut pack = Table::new(&[
@@ -356,6 +377,7 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
         "ratio_measured_over_theory",
         "dt_theory_normal_springs_only",
         "dt_gershgorin",
+        "dt_lanczos",
         "dt_pair",
         "power_iterations",
     ]);
@@ -364,7 +386,14 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
             packing_trial(&pk, integ, dt_theory, f, steps)
         })?;
         for t in &tr {
-            trials_t.push(row!["packing", integ.name(), t.frac, t.stable, t.ratio]);
+            trials_t.push(row![
+                "packing",
+                integ.name(),
+                t.frac,
+                t.stable,
+                t.ratio,
+                t.detected
+            ]);
         }
         pack.push(row![
             integ.name(),
@@ -376,6 +405,7 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
             lim,
             dt_normal,
             dt_gersh,
+            dt_lanczos,
             dt_pair,
             it,
         ]);
@@ -389,6 +419,8 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
     }
     pack.write(&o.out, "stability_packing.csv")?;
     trials_t.write(&o.out, "stability_trials.csv")?;
+    let map = packing_map(o, &pk, steps)?;
+    log.line("packing map done");
     let mut bt = Table::new(&["system", "integrator", "measured", "theory", "ratio"]);
     for (s, i, m, t) in &b.rows {
         bt.push(row![s.clone(), i.clone(), *m, *t, m / t]);
@@ -425,7 +457,125 @@ pub fn run(o: &Opts, log: &mut Log) -> Result<(), String> {
         dt_gersh / dt_theory,
         dt_pair / dt_theory,
     ));
-    chart(o, &b, &fe_pts, &all_trials)
+    let refused_ok = map
+        .iter()
+        .filter(|m| m.trial.detected != m.trial.stable)
+        .count();
+    log.note(&format!(
+        "  packing map: {} runs over dt / limit, kt / kn and mu; the step's check refused exactly the unstable ones in {refused_ok}",
+        map.len()
+    ));
+    chart(o, &b, &fe_pts, &all_trials, &map)
+}
+
+/// One point of the packing stability map.
+struct MapPoint {
+    kt_ratio: Real,
+    mu: Real,
+    /// dt over the packing's Gershgorin bound.
+    over_gershgorin: Real,
+    trial: Trial,
+}
+
+/// The stability map of the dense packing: velocity Verlet at factors of
+/// the Lanczos limit of its contact network, for kt / kn of 0, 0.5 and 1
+/// and friction 0.1 and 0.5; each run with the step's check off (stable or
+/// not) and whether the check would refuse it. Writes
+/// `stability_map.csv`. A run is unstable when a step fails or the
+/// kinetic energy passes 100 times its start.
+fn packing_map(o: &Opts, pk: &Packing, steps: u64) -> Result<Vec<MapPoint>, String> {
+    let factors: &[Real] = if o.quick {
+        &[0.97, 1.03, 1.8]
+    } else {
+        &[0.5, 0.9, 0.97, 1.03, 1.1, 1.8]
+    };
+    let mut t = Table::new(&[
+        "kt_over_kn",
+        "mu",
+        "coordination",
+        "dt_over_limit",
+        "dt_over_gershgorin",
+        "stable",
+        "detected",
+        "max_energy_ratio",
+    ]);
+    let mut pts = Vec::new();
+    for (kt_ratio, mu) in [(0.0, 0.0), (0.5, 0.1), (0.5, 0.5), (1.0, 0.1), (1.0, 0.5)] {
+        let model = if kt_ratio > 0.0 {
+            ContactModel::LinearCoulomb(dem2d::contact::LinearCoulomb {
+                kn: samples::KN,
+                kt: kt_ratio * samples::KN,
+                mu,
+                damping_ratio: 0.0,
+            })
+        } else {
+            samples::frictionless(0.0)
+        };
+        let params = samples::params(model, 0.0);
+        let mut sc = pk.scene(params, 1, true)?;
+        sc.compute_forces().map_err(err("packing map"))?;
+        let limit = sc.packing_stability_limit().map_err(err("packing map"))?;
+        let gersh = sc
+            .packing_critical_time_step()
+            .map_err(err("packing map"))?;
+        let z = sc.coordination();
+        for &f in factors {
+            let dt = f * limit;
+            let tr = map_trial(pk, params, dt, steps)?;
+            let trial = Trial { frac: f, ..tr };
+            t.push(row![
+                kt_ratio,
+                mu,
+                z,
+                f,
+                dt / gersh,
+                trial.stable,
+                trial.detected,
+                trial.ratio
+            ]);
+            pts.push(MapPoint {
+                kt_ratio,
+                mu,
+                over_gershgorin: dt / gersh,
+                trial,
+            });
+        }
+    }
+    t.write(&o.out, "stability_map.csv")?;
+    Ok(pts)
+}
+
+/// One run of the map: as [`packing_trial`] with the given parameters.
+fn map_trial(pk: &Packing, params: StepParams, dt: Real, steps: u64) -> Result<Trial, String> {
+    let mut sc = pk.scene(params, 1, true)?;
+    sc.compute_forces().map_err(err("packing map"))?;
+    let detected = dt > sc.packing_stability_limit().map_err(err("packing map"))?;
+    sc.set_stability_check(false);
+    let (t0, r0) = sc.kinetic_energy();
+    let k0 = t0 + r0;
+    let mut ratio: Real = 1.0;
+    let mut stable = true;
+    for _ in 0..steps / 10 {
+        if sc.run(dt, 10).is_err() {
+            stable = false;
+            break;
+        }
+        let (t, r) = sc.kinetic_energy();
+        ratio = ratio.max((t + r) / k0);
+        // A stable run stays within a few times its start; Coulomb
+        // sliding caps a blow-up at a friction-dependent level (about
+        // 2e3 times the start at mu = 0.1, far more at mu = 0.5).
+        if ratio.is_nan() || ratio >= 1e2 {
+            stable = false;
+            break;
+        }
+    }
+    Ok(Trial {
+        frac: 0.0,
+        stable,
+        ratio,
+        detected,
+    })
 }
 
 fn chart(
@@ -433,6 +583,7 @@ fn chart(
     b: &Boundaries,
     fe: &[(Real, Real, Real)],
     trials: &[(String, Vec<Trial>)],
+    map: &[MapPoint],
 ) -> Result<(), String> {
     let mut p1 = Panel::new(
         "Measured / theoretical stability limit",
@@ -511,14 +662,81 @@ fn chart(
                 .collect(),
             Marker::Cross,
         ));
+        p3.series.push(Series::points(
+            "",
+            COLORS[k],
+            tr.iter()
+                .filter(|t| t.detected)
+                .map(|t| (t.frac, t.ratio.max(1.0)))
+                .collect(),
+            Marker::Ring,
+        ));
     }
+    let missed: Vec<Real> = trials
+        .iter()
+        .flat_map(|(_, tr)| tr)
+        .filter(|t| !t.stable && !t.detected)
+        .map(|t| (t.frac - 1.0).abs())
+        .collect();
+    let missed_within = missed.iter().copied().fold(0.0, Real::max);
+    let alarms: Vec<Real> = trials
+        .iter()
+        .flat_map(|(_, tr)| tr)
+        .filter(|t| t.stable && t.detected)
+        .map(|t| (t.frac - 1.0).abs())
+        .collect();
+    let within = alarms.iter().copied().fold(0.0, Real::max);
+    p3.notes
+        .push("dot stable, cross unstable, ring refused by the step's check".into());
+    p3.notes.push(format!(
+        "{} unstable passed (within {missed_within:.1e} of the limit), {} stable refused (within {within:.1e})",
+        missed.len(),
+        alarms.len()
+    ));
     p3.vlines.push((1.0, "theory".into()));
-    p3.notes.push("dots stable, crosses unstable".into());
+    let mut p4 = Panel::new(
+        "Dense packing: dt over its Gershgorin bound (velocity Verlet)",
+        Axis::lin("dt / packing Gershgorin bound"),
+        Axis::log("max kinetic energy / initial"),
+    );
+    let cases = [(0.0, 0.0), (0.5, 0.1), (0.5, 0.5), (1.0, 0.1), (1.0, 0.5)];
+    for (k, (kt, mu)) in cases.iter().enumerate() {
+        let of = |keep: &dyn Fn(&Trial) -> bool| -> Vec<(f64, f64)> {
+            map.iter()
+                .filter(|m| m.kt_ratio == *kt && m.mu == *mu && keep(&m.trial))
+                .map(|m| (m.over_gershgorin, m.trial.ratio.max(1.0)))
+                .collect()
+        };
+        p4.series.push(Series::points(
+            &format!("kt/kn {kt}, mu {mu}"),
+            COLORS[k],
+            of(&|t| t.stable),
+            Marker::Dot,
+        ));
+        p4.series.push(Series::points(
+            "",
+            COLORS[k],
+            of(&|t| !t.stable),
+            Marker::Cross,
+        ));
+        p4.series.push(Series::points(
+            "",
+            COLORS[k],
+            of(&|t| t.detected),
+            Marker::Ring,
+        ));
+    }
+    p4.vlines.push((1.0, "Gershgorin".into()));
+    p4.notes
+        .push("dot stable, cross unstable, ring refused by the step's check".into());
+    p4.notes
+        .push("dt at 0.5-1.8 of each network's limit".into());
+    p4.legend_low = true;
     figure(
         &o.out.join("stability.svg"),
         "Stability boundaries: measured by bisection on dt against theory",
-        &[p1, p2, p3],
-        3,
+        &[p1, p2, p3, p4],
+        2,
         560,
         460,
     )
