@@ -142,8 +142,9 @@ enum dem2d_status
   // contact network (every integrator but forward Euler: the step would
   // start a blow-up, which Coulomb sliding can hold at a bounded but
   // meaningless energy); the state is as it was before the step. Use a
-  // step below [`crate::scene::Scene::packing_stability_limit`], or
-  // [`crate::scene::Scene::packing_critical_time_step`] to be safe.
+  // step below the packing's stability limit
+  // (`dem2d_scene_packing_stability_limit`), or below its Gershgorin
+  // bound (`dem2d_scene_packing_critical_time_step`) to be safe.
   DEM2D_STATUS_UNSTABLE_STEP = 24,
 };
 #ifndef __cplusplus
@@ -1186,7 +1187,7 @@ dem2d_status dem2d_scene_get_contacts(struct dem2d_scene *scene,
 // is written. Not thread-safe on one scene; distinct scenes may be used
 // from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1206,7 +1207,7 @@ dem2d_status dem2d_scene_packing_critical_time_step(struct dem2d_scene *scene, d
 // (`INFINITY`) without contacts. State, evaluation, ownership and
 // threads as for `dem2d_scene_packing_critical_time_step`.
 //
-// # Safety
+// Caller's obligations:
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -1234,7 +1235,7 @@ dem2d_status dem2d_scene_packing_stability_limit(struct dem2d_scene *scene, doub
 // `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
 // scene; distinct scenes may be used from distinct threads.
 //
-// # Safety
+// Caller's obligations:
 // A non-NULL scene pointer must come from `dem2d_scene_new` or
 // `dem2d_scene_init_in`.
 dem2d_status dem2d_scene_set_stability_check(struct dem2d_scene *scene, int32_t on);

@@ -73,8 +73,9 @@ pub enum Status {
     /// contact network (every integrator but forward Euler: the step would
     /// start a blow-up, which Coulomb sliding can hold at a bounded but
     /// meaningless energy); the state is as it was before the step. Use a
-    /// step below [`crate::scene::Scene::packing_stability_limit`], or
-    /// [`crate::scene::Scene::packing_critical_time_step`] to be safe.
+    /// step below the packing's stability limit
+    /// (`dem2d_scene_packing_stability_limit`), or below its Gershgorin
+    /// bound (`dem2d_scene_packing_critical_time_step`) to be safe.
     UnstableStep = 24,
 }
 

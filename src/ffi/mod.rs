@@ -145,6 +145,7 @@ mod tests {
             include_str!("walls.rs"),
             include_str!("evaluate.rs"),
             include_str!("fabric.rs"),
+            include_str!("timestep.rs"),
         ];
         let mut seen = 0;
         for src in files {

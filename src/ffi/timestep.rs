@@ -34,7 +34,7 @@ use crate::status::Status;
 /// is written. Not thread-safe on one scene; distinct scenes may be used
 /// from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -68,7 +68,7 @@ pub unsafe extern "C" fn dem2d_scene_packing_critical_time_step(
 /// (`INFINITY`) without contacts. State, evaluation, ownership and
 /// threads as for `dem2d_scene_packing_critical_time_step`.
 ///
-/// # Safety
+/// Caller's obligations:
 /// Every non-NULL pointer must be valid for the reads and writes this
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
@@ -110,7 +110,7 @@ pub unsafe extern "C" fn dem2d_scene_packing_stability_limit(
 /// `DEM2D_STATUS_INVALID_HANDLE` (where detectable). Not thread-safe on one
 /// scene; distinct scenes may be used from distinct threads.
 ///
-/// # Safety
+/// Caller's obligations:
 /// A non-NULL scene pointer must come from `dem2d_scene_new` or
 /// `dem2d_scene_init_in`.
 #[no_mangle]
