@@ -1,5 +1,5 @@
 //! A first look at dem2d: a periodic assembly of polydisperse disks
-//! (diameters 0.45-1.40 D50, the seeds' range) is compacted isotropically,
+//! (diameters 0.45-1.40 D50, the papers' range) is compacted isotropically,
 //! then compressed vertically by a small strain; the void cells of the
 //! load-bearing network and their velocity gradients are measured from the
 //! particle displacements over that increment.

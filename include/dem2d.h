@@ -793,7 +793,7 @@ dem2d_status dem2d_contact_stress(struct dem2d_slice_f64 x,
                                   struct dem2d_slice_f64 inv_mass,
                                   double *sigma);
 
-// Fills `config` with defaults: the seeds' contact model (kn = kt = 1e6,
+// Fills `config` with defaults: the papers' contact model (kn = kt = 1e6,
 // mu = 0.5, no damping), velocity Verlet, a periodic unit cell, skin 0,
 // thickness 1, `max_particles = 0` (which the caller must set).
 //

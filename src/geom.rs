@@ -173,7 +173,7 @@ pub fn skew(a: &Mat2) -> Mat2 {
     (a - a.transpose()) * 0.5
 }
 
-/// Frobenius norm `sqrt(A_jk A_jk)` (seed 001, eq. 2).
+/// Frobenius norm `sqrt(A_jk A_jk)` (Kuhn (particle rotations), eq. 2).
 #[inline]
 pub fn frobenius(a: &Mat2) -> Real {
     sqrt(a.iter().map(|v| v * v).sum())

@@ -8,7 +8,7 @@
 //! * normal: `w_n^2 = kn (1/m_i + 1/m_j)`;
 //! * tangential with rotation: `w_t^2 = kt (1/m_i + 1/m_j + r_i^2/I_i +
 //!   r_j^2/I_j) = 3 kt (1/m_i + 1/m_j)`, which is the faster one when
-//!   `kt > kn / 3` (the seeds use `kt = kn`).
+//!   `kt > kn / 3` (the papers use `kt = kn`).
 //!
 //! [`pair_critical_step`] is the two-body bound with the two smallest masses,
 //! the usual figure of LAMMPS, PFC and YADE users. It is not the limit of a

@@ -1,5 +1,5 @@
 //! The packing critical step and the stability check through the C ABI:
-//! the lattice (100 equal disks, hexagonal, periodic, kt = kn,
+//! the reference lattice (100 equal disks, hexagonal, periodic, kt = kn,
 //! mu = 0.5) built through a handle gives the Rust scene's bounds, bit for
 //! bit, and refuses a step above its limit with nothing written.
 

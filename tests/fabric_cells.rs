@@ -1,4 +1,4 @@
-//! Void-cell and void-vector fabrics (seed 002, eqs. 8-10 and 21-23) and
+//! Void-cell and void-vector fabrics (Li et al., eqs. 8-10 and 21-23) and
 //! the void-ratio and coordination identities (eqs. 11-15, Euler's
 //! relation) on lattices and perturbed periodic assemblies.
 //!

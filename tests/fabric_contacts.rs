@@ -1,4 +1,4 @@
-//! Contact-normal fabric and the stress-force-fabric relation (seed 002,
+//! Contact-normal fabric and the stress-force-fabric relation (Li et al.,
 //! eqs. 1-7) on lattices, synthetic directional data and under rotation
 //! and relabelling.
 //!

@@ -98,7 +98,7 @@ fn decomposition_reproduces_the_scene_stress() {
     // are of second order in the anisotropies (eps_sum = d^c / 2 + B^c +
     // B^f, each a magnitude of one term of X), zeta - 1 is the isotropic
     // part of the residual correlation R of contact vector and force, and
-    // dev(R) its anisotropic part, which seed 002's simplification 1
+    // dev(R) its anisotropic part, which Li et al.'s simplification 1
     // neglects (a statistical, not an anisotropic, term: it falls with the
     // number of contacts).
     let dev = |m: &Mat2| m - Mat2::identity() * (0.5 * m.trace());
@@ -116,7 +116,7 @@ fn decomposition_reproduces_the_scene_stress() {
     // Second order: the joint products have coefficients of at most 1/2
     // (star test), so |dev J| <= eps_sum^2 / 2 with room.
     assert!(joint <= 0.5 * eps * eps, "{joint} vs {eps}");
-    // zeta - 1 is a few per cent (seed 002: 1.025), times X: second order.
+    // zeta - 1 is a few per cent (Li et al.: 1.025), times X: second order.
     assert!(iso <= 0.05 * 2.0 * eps, "{iso}");
     // The anisotropic residual correlation of 300 disks (about 600
     // contacts, forces and lengths with relative spreads near 1 and 0.3):
@@ -131,7 +131,7 @@ fn decomposition_reproduces_the_scene_stress() {
     // The first-order terms carry the deviator (here 9 % of p, the error
     // 1.4 %): the error is a fraction of it.
     assert!(e2 < 0.3 * dev(&s).norm() / pr, "{e2}");
-    // Seed 002: zeta around 1.025, h from 0 to 0.01.
+    // Li et al.: zeta around 1.025, h from 0 to 0.01.
     assert!((d.zeta - 1.0).abs() < 0.1 && d.h.abs() < 0.02, "{d:?}");
 }
 

@@ -1,4 +1,4 @@
-//! The no_std proof (STYLE.md item 2): `tools/nostd-check`, a `#![no_std]`
+//! The no_std proof: `tools/nostd-check`, a `#![no_std]`
 //! staticlib with its own panic handler depending on dem2d without default
 //! features, must build.
 

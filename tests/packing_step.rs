@@ -262,7 +262,7 @@ fn lattice_bounds_against_analytic_values() {
             assert!(pair > exact, "{kind:?} kt/kn {kt}: pair {pair} <= {exact}");
         }
     }
-    // The numbers: on the hexagonal lattice with kt = kn the limit
+    // The reported numbers: on the hexagonal lattice with kt = kn the limit
     // is half the pair bound 2 / sqrt(6) sqrt(m / kn).
     let (pair, _, l) = bounds(Packing::Hexagonal, 1.0, 0.5);
     assert!((pair / scale - 2.0 / (6.0 as Real).sqrt()).abs() < 1e-12);
@@ -318,7 +318,7 @@ fn checked_run(sc: &mut Scene, dt: Real, steps: usize) -> Result<(), Status> {
 
 #[test]
 fn stability_check_fires_above_the_measured_limit_and_not_below() {
-    // The lattice: hexagonal, kt = kn, mu = 0.5.
+    // The reference lattice: hexagonal, kt = kn, mu = 0.5.
     let limit = measured_limit(Packing::Hexagonal, 1.0, 0.5);
     for integ in [Integrator::VelocityVerlet, Integrator::SymplecticEuler] {
         for f in [1.03, 1.1, 1.8] {
@@ -339,7 +339,7 @@ fn stability_check_fires_above_the_measured_limit_and_not_below() {
             "{integ:?}: {ke:?} from {ke0:?}"
         );
     }
-    // The 0.55 of the pair bound is above the limit, too.
+    // The reported 0.55 of the pair bound is above the limit, too.
     let mut sc = packing(Packing::Hexagonal, 1.0, 0.5, Integrator::VelocityVerlet);
     let dt = 0.55 * sc.critical_time_step();
     assert_eq!(checked_run(&mut sc, dt, 1), Err(Status::UnstableStep));
@@ -425,7 +425,7 @@ fn cost_of_the_stability_check() {
     }
 }
 
-/// The detector's behaviour on the lattice at each factor of the
+/// The detector's behaviour on the reference lattice at each factor of the
 /// measured limit: the checked step's outcome, and unchecked, the kinetic
 /// energy after 20 000 steps (and its largest value on the way) over its
 /// start, and how many of those steps returned an error.

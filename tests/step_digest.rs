@@ -1,5 +1,5 @@
 //! Fixed scenes stepped many times must reproduce committed digests of
-//! their full state, bit for bit (STYLE.md item 14). Any change of the step
+//! their full state, bit for bit. Any change of the step
 //! that alters a single bit of a position, velocity, spin, angle, force,
 //! torque, pair list, contact history or step statistic shows up here.
 //!

@@ -91,7 +91,7 @@ fn undamped_contact_duration_and_elastic_rebound() {
     let dt = t_c / 50.0;
     let (t0, t1, v_sep) = collide(&mut sc, dt);
     let err = ((t1 - t0) - t_c).abs() / t_c;
-    // 0.5 % is the requirement; velocity Verlet's phase error at
+    // The bound is 0.5 %; velocity Verlet's phase error at
     // w dt = pi / 50 is (w dt)^2 / 24 ~ 1.6e-4, far inside it.
     assert!(err < 5e-3, "duration error {err}");
     let e = v_sep / (2.0 * V0);

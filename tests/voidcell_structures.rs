@@ -1,4 +1,4 @@
-//! Slip patterns (seed 000) and deformation structures (seed 001).
+//! Slip patterns (Kuhn (slip structures)) and deformation structures (Kuhn (particle rotations)).
 
 mod voidcell_common;
 
@@ -71,7 +71,7 @@ fn slip_filter_is_the_normalised_projection_of_the_deviation() {
     let mut out = vec![0.0; nf];
     slip_filter(&c, beta, SlipSense::Plus, &mut out).unwrap();
     let (cb, sb) = (beta.cos(), beta.sin());
-    // Seed 000 eq. 3 with the corrected (2,2) sign, written out here.
+    // Kuhn (slip structures) eq. 3 with the corrected (2,2) sign, written out here.
     let phi = Mat2::new(cb * sb, -cb * cb, sb * sb, -cb * sb);
     for (f, got) in out.iter().enumerate() {
         let d = c.deviation(f);

@@ -1,4 +1,4 @@
-//! Void cells of a walled specimen (seed 002, Li et al.): the particle
+//! Void cells of a walled specimen (Li et al.): the particle
 //! graph closed by the walls of a convex polygon tiles the polygon, the
 //! void-ratio identities hold with the wall chain excluded, an affine
 //! motion of particles and walls gives every cell the imposed gradient,

@@ -1,4 +1,4 @@
-//! The seeds' contact model: a linear normal spring with an optional
+//! The papers' contact model: a linear normal spring with an optional
 //! dashpot and no tension, and (for the frictional law) an incremental
 //! linear tangential spring capped by a Coulomb slider (Cundall and Strack
 //! 1979).
@@ -75,7 +75,7 @@ impl ContactLaw for Frictionless {
 }
 
 /// Linear normal spring and dashpot, incremental linear tangential spring
-/// with a Coulomb limit `|ft| <= mu fn` (the model of seeds 000-002 with no
+/// with a Coulomb limit `|ft| <= mu fn` (the model of the three papers with no
 /// rolling resistance). History: the tangential force along `t` (one value).
 ///
 /// The increment is `ft -= kt dut` with `dut` the relative tangential

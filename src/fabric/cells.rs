@@ -1,4 +1,4 @@
-//! Void-cell fabrics (seed 002, eqs. 8-10) and void-vector fabrics
+//! Void-cell fabrics (Li et al., eqs. 8-10) and void-vector fabrics
 //! (eqs. 21-23).
 
 use super::directional::{Anisotropy, Moments, VectorFit};
@@ -12,7 +12,7 @@ use crate::voidcell::VoidCells;
 /// orientation tensor.
 pub const ISOTROPIC_SHAPE: Real = 1e-9;
 
-/// The void-cell shape index of seed 002 (after eq. 8),
+/// The void-cell shape index of Li et al. (after eq. 8),
 /// `Delta = (sqrt(Z1/Z2) - 1) / (sqrt(Z1/Z2) + 1)
 ///        = (sqrt Z1 - sqrt Z2) / (sqrt Z1 + sqrt Z2)`
 /// for the principal values `Z1 >= Z2 >= 0` of `Z = 4 I / A`: 0 for a
@@ -29,7 +29,7 @@ pub fn shape_index(z: &Mat2) -> Real {
     }
 }
 
-/// The fabric tensor `S^v` of one void cell (seed 002, before eq. 10):
+/// The fabric tensor `S^v` of one void cell (Li et al., before eq. 10):
 /// principal values `A (1 + Delta) / 2` and `A (1 - Delta) / 2` along the
 /// principal directions of `Z`, so `tr S^v = A`. Reconstructed in closed
 /// form as `S^v = (A / 2) I + A dev(Z) / (tr Z + 2 sqrt(det Z))`, which
@@ -48,7 +48,7 @@ pub fn cell_fabric_tensor(area: Real, z: &Mat2) -> Mat2 {
 }
 
 /// The orientation of a void cell: the unit major principal direction of
-/// `Z` (seed 002, "its principal direction gives information on the void
+/// `Z` (Li et al., "its principal direction gives information on the void
 /// cell orientation"), or `None` when the shape index is below
 /// [`ISOTROPIC_SHAPE`].
 pub fn cell_orientation(z: &Mat2) -> Option<Vec2> {
@@ -66,7 +66,7 @@ fn principal(z: &Mat2) -> (Real, Real) {
     (m + a, m - a)
 }
 
-/// The void-cell fabrics of an assembly (seed 002, eqs. 9 and 10).
+/// The void-cell fabrics of an assembly (Li et al., eqs. 9 and 10).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CellFabric {
     /// Cells `N^v`.
@@ -142,7 +142,7 @@ pub fn void_cell_fabric(cells: &VoidCells) -> Result<CellFabric> {
     cell_fabric(cells.area, cells.inertia)
 }
 
-/// The void-vector fabrics (seed 002, eqs. 21-23). The direction of a void
+/// The void-vector fabrics (Li et al., eqs. 21-23). The direction of a void
 /// vector `v` is `n = v / |v|`; vectors of zero length have none and are
 /// skipped.
 ///

@@ -1,5 +1,5 @@
 //! Contacts as the fabric sees them, their validation, the contact-normal
-//! fabric (seed 002, eqs. 3-5) and the contact stress (eq. 1).
+//! fabric (Li et al., eqs. 3-5) and the contact stress (eq. 1).
 
 use super::directional::Anisotropy;
 use crate::geom::{finite2, outer, perp, shift_vec, sqrt, Mat2, Real, Shift, Vec2};
@@ -25,7 +25,7 @@ pub struct Contacts<'a> {
     /// along `n_c` and `perp(n_c)` (compression has a positive normal
     /// component), as [`crate::scene::Scene::pair_forces`] and
     /// `dem2d_contact_forces` give them (force). Pairs with both components
-    /// zero are not contacts and are skipped (seed 002: a contact exists
+    /// zero are not contacts and are skipped (Li et al.: a contact exists
     /// only where there is an interaction). Empty: every pair is a
     /// contact, and only geometric fabrics can be computed.
     pub forces: &'a [[Real; 2]],
@@ -132,10 +132,10 @@ impl<'a> Contacts<'a> {
     }
 }
 
-/// The contact-normal fabric (seed 002, eqs. 3-5; Kanatani 1984).
+/// The contact-normal fabric (Li et al., eqs. 3-5; Kanatani 1984).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactFabric {
-    /// Contacts counted, `N_c` (each pair once; seed 002 counts both sides,
+    /// Contacts counted, `N_c` (each pair once; Li et al. counts both sides,
     /// `M = 2 N_c`, which leaves every average here unchanged).
     pub contacts: usize,
     /// Moment tensor (fabric tensor of the first kind)
@@ -162,7 +162,7 @@ impl ContactFabric {
     }
 }
 
-/// The contact-normal fabric of `contacts` (seed 002, eq. 5).
+/// The contact-normal fabric of `contacts` (Li et al., eq. 5).
 ///
 /// Errors: those of [`Contacts::validate`]; `LengthMismatch` when no pair
 /// counts.
@@ -187,7 +187,7 @@ pub fn contact_fabric(contacts: &Contacts) -> Result<ContactFabric> {
 
 /// The average stress of the contacts, `sigma = -(1 / V) sum b (x) f_j`
 /// over the counted pairs, tension positive (force / length^2 for a volume
-/// in length^3; `V = det h` times the thickness on a torus). Seed 002,
+/// in length^3; `V = det h` times the thickness on a torus). Li et al.,
 /// eq. 1 sums `v (x) f` over both sides of every contact, with `v` from
 /// the contact point to each particle centre and `f` the force on that
 /// particle, compression positive: the two sides add up to `b (x) f_j`,

@@ -6,7 +6,7 @@
 use crate::geom::{atan2, inverse, outer, sqrt, Mat2, Real, Vec2};
 use crate::status::{Result, Status};
 
-/// A symmetric traceless 2x2 tensor written as seed 002 writes its direction
+/// A symmetric traceless 2x2 tensor written as Li et al. writes its direction
 /// tensors, `D = d [[cos phi, sin phi], [sin phi, -cos phi]]`: eigenvalues
 /// `+d` and `-d`, major principal direction `theta = phi / 2`. For a
 /// density `E(n) = (1 + D : n n) / (2 pi)` this is the familiar

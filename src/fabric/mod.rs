@@ -1,5 +1,5 @@
-//! Fabric tensors and the structure identities of seed 002 (Li et al.,
-//! internal structure quantification): contact-normal fabric, the
+//! Fabric tensors and the structure identities of Li et al. (internal
+//! structure quantification): contact-normal fabric, the
 //! stress-force-fabric relation, void-cell and void-vector fabrics, and
 //! the void ratio and coordination from cell statistics.
 //!
@@ -11,10 +11,10 @@
 //! - Directions are unit vectors `n = (cos theta, sin theta)`; a moment
 //!   tensor is `N = <n n>` (trace 1), its direction tensor of the third
 //!   kind `D = 4 (N - I/2)` (Kanatani 1984) with magnitude
-//!   `d = 2 (N_1 - N_2)` ([`Anisotropy`]). Seed 002 writes every such
+//!   `d = 2 (N_1 - N_2)` ([`Anisotropy`]). Li et al. writes every such
 //!   tensor as `d [[cos phi, sin phi], [sin phi, -cos phi]]`; the angles
 //!   reported here are the principal directions `phi / 2`.
-//! - Stresses are tension positive, as everywhere in the crate; seed 002
+//! - Stresses are tension positive, as everywhere in the crate; Li et al.
 //!   writes compression positive, and fields that keep its sign say so.
 //! - Equations whose extracted text is garbled are reconstructed from the
 //!   prose and Kanatani (1984); each item says what was reconstructed.

@@ -1,7 +1,7 @@
-//! The stress-force-fabric relation (seed 002, eqs. 1, 2, 6 and 7; Li and
+//! The stress-force-fabric relation (Li et al., eqs. 1, 2, 6 and 7; Li and
 //! Yu 2013 after Rothenburg and Bathurst 1989).
 //!
-//! Seed 002 counts every particle-particle contact twice, once per side,
+//! Li et al. counts every particle-particle contact twice, once per side,
 //! with the contact vector `v` from the contact point to that particle's
 //! centre, its direction `n = v / |v|`, and the force `f` on that particle:
 //! `M = 2 N_c` entries, and eq. 1 reads `sigma = (M / V) <v (x) f>`
@@ -18,7 +18,7 @@
 //! with `D = 4 (N - I/2)` and `r` the residuals. Expanded,
 //! `(I + G^c)(I + D/2)(I + G^f)^T = I + D/2 + G^c + G^f^T + J` where the
 //! joint products `J = G^c D/2 + D G^f^T/2 + G^c G^f^T + G^c D G^f^T/2` are
-//! of second order. Eq. 2 of seed 002,
+//! of second order. Eq. 2 of Li et al.,
 //! `sigma ~ (M / 2V) zeta v0 f0 [(1 + h) I + G^f^T + D/2 + G^c]`, keeps the
 //! first-order terms; its scalars are reconstructed as
 //! `h = tr(J) / 2` (the paper's "contribution from the joint products") and
@@ -49,12 +49,12 @@ use crate::geom::{outer, Mat2, Real};
 use crate::status::{Result, Status};
 
 /// The stress-force-fabric decomposition of a set of contacts. The fits,
-/// `J` and the residual correlation keep seed 002's sign (compression
+/// `J` and the residual correlation keep Li et al.'s sign (compression
 /// gives `f0 > 0`); the stresses are tension positive like the rest of the
 /// crate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StressForceFabric {
-    /// Entries `M = 2 N_c` (both sides of every contact, seed 002).
+    /// Entries `M = 2 N_c` (both sides of every contact, Li et al.).
     pub entries: usize,
     /// The volume `V` the stress is averaged over (length^3).
     pub volume: Real,
@@ -141,7 +141,7 @@ pub fn stress_force_fabric(contacts: &Contacts, volume: Real) -> Result<StressFo
         return Err(Status::NonPositiveValue);
     }
     let normal = contact_fabric(contacts)?;
-    // Both sides of a contact enter seed 002's averages: n n and f n are
+    // Both sides of a contact enter Li et al.'s averages: n n and f n are
     // the same on both (n and f flip together), the two contact vectors
     // t |b| and (1 - t) |b| along their normals give |b| n n together, and
     // v (x) f adds up to b (x) f_j. Averages over the M = 2 N_c entries are

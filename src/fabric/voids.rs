@@ -1,4 +1,4 @@
-//! Void ratio and coordination from cell statistics (seed 002, eqs.
+//! Void ratio and coordination from cell statistics (Li et al., eqs.
 //! 11-15) and Euler's relation of the particle graph.
 
 use crate::geom::Real;
@@ -128,7 +128,7 @@ pub fn void_statistics(cells: &VoidCells) -> Result<VoidStatistics> {
     })
 }
 
-/// Cells grouped by valence (seed 002, eq. 14): `count[k]` and
+/// Cells grouped by valence (Li et al., eq. 14): `count[k]` and
 /// `area[k]` receive the number and total area of the cells of valence `k`,
 /// the last entry those of valence `count.len() - 1` or more. Then
 /// `A_sam = sum_k area[k]` and, with `h_k = count[k] / N^v` and the mean

@@ -1,4 +1,4 @@
-//! The fabric of a walled specimen: the void-ratio identities (seed 002,
+//! The fabric of a walled specimen: the void-ratio identities (Li et al.,
 //! eqs. 11-15), cell valences and void vectors of the cells of a
 //! [`Closure`], with the wall chain excluded.
 //!

@@ -155,7 +155,7 @@ impl dem2d_scene_config {
     }
 }
 
-/// Fills `config` with defaults: the seeds' contact model (kn = kt = 1e6,
+/// Fills `config` with defaults: the papers' contact model (kn = kt = 1e6,
 /// mu = 0.5, no damping), velocity Verlet, a periodic unit cell, skin 0,
 /// thickness 1, `max_particles = 0` (which the caller must set).
 ///

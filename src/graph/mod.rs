@@ -1,5 +1,5 @@
-//! The particle graph of the load-bearing disks (seed 000, "Methods"; seed
-//! 001, "Rotating clusters"): nodes are particle centres, edges are
+//! The particle graph of the load-bearing disks (Kuhn, slip structures,
+//! "Methods"; Kuhn, particle rotations, "Rotating clusters"): nodes are particle centres, edges are
 //! force-bearing contacts (branch vectors), faces are the void cells.
 //!
 //! [`build`] runs in three steps, one module each:

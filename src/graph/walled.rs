@@ -1,5 +1,5 @@
 //! The closure of the particle graph by the walls of a convex polygon
-//! specimen (seed 002, Li et al.: "the void cells between boundary
+//! specimen (Li et al.: "the void cells between boundary
 //! particles and walls have been identified in order to tessellate the
 //! whole space enclosed by the specimen boundaries").
 //!

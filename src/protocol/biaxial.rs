@@ -1,5 +1,5 @@
 //! Quasi-static biaxial compression of a periodic cell at constant lateral
-//! stress (seeds 000 and 001).
+//! stress (both Kuhn papers).
 //!
 //! The vertical strain is applied in equal increments: each increment moves
 //! the cell's height over `apply_steps` steps at a constant rate chosen so

@@ -1,13 +1,13 @@
 //! Polydisperse disk sizes with a prescribed range and weighted median.
 //!
-//! The seeds' assembly has diameters from 0.45 to 1.40 D50, where D50 is the
+//! Kuhn's assembly has diameters from 0.45 to 1.40 D50, where D50 is the
 //! median by solid area (the 2D "weighted median", half of the solid area is
 //! in disks smaller than D50). The papers do not give the shape of the
 //! distribution, so dem2d uses the simplest one with these three numbers: a
 //! power-law number density `n(d) ~ d^(c - 3)` on `[d_min, d_max]`, with the
 //! exponent `c` solved so that the area-weighted median is exactly D50. The
 //! area carried by sizes below `d` is then `~ d^c`, i.e. `(d^c - d_min^c) /
-//! (d_max^c - d_min^c)`; for the seeds' range `c = 1.627`.
+//! (d_max^c - d_min^c)`; for the papers' range `c = 1.627`.
 //!
 //! Diameters are drawn by stratified quantiles (the `k`-th of `n` disks gets
 //! the number quantile `(k + 1/2) / n`) and then shuffled by a seeded
@@ -21,9 +21,9 @@ use crate::status::{Result, Status};
 /// A size distribution by diameter, relative to D50.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SizeDistribution {
-    /// Smallest diameter / D50 (the seeds: 0.45).
+    /// Smallest diameter / D50 (the papers: 0.45).
     pub d_min: Real,
-    /// Largest diameter / D50 (the seeds: 1.40).
+    /// Largest diameter / D50 (the papers: 1.40).
     pub d_max: Real,
 }
 

@@ -1,4 +1,4 @@
-//! Deformation structures of seed 001: nearly rigid rotating clusters,
+//! Deformation structures of Kuhn (particle rotations): nearly rigid rotating clusters,
 //! valence of the least and most deforming cells, the fastest-rotating
 //! particles.
 
@@ -15,7 +15,7 @@ pub struct StructureOptions {
     /// rigid" (in `[0, 1]`; `ceil(fraction * cells)` cells are taken).
     pub rigid_fraction: Real,
     /// Fraction for the valence statistics of the least and the most
-    /// deforming cells (seed 001 uses 0.1).
+    /// deforming cells (Kuhn (particle rotations) uses 0.1).
     pub extreme_fraction: Real,
     /// Fraction of the load-bearing particles listed as fastest rotating
     /// (largest `|spin|`).

@@ -1,5 +1,5 @@
 //! Cell geometry: centroid, second moment of area, valence, contact points
-//! and void vectors (seed 002, eqs. 8 and 18).
+//! and void vectors (Li et al., eqs. 8 and 18).
 //!
 //! Every cell is integrated relative to its own first corner, so that
 //! coordinates far from the origin cost no digits.
@@ -44,7 +44,7 @@ impl MomentSum {
 /// positive area), integrated relative to `p[0]`:
 /// area `A = 1/2 sum p_k x p_{k+1}`, centroid
 /// `c = 1/(6A) sum (p_k + p_{k+1}) (p_k x p_{k+1})` and the second moment
-/// of area about the centroid `I_ij = int r_i r_j dA` (seed 002, the tensor
+/// of area about the centroid `I_ij = int r_i r_j dA` (Li et al., the tensor
 /// below eq. 7), from `int x^2 dA = 1/12 sum (x_k^2 + x_k x_{k+1} +
 /// x_{k+1}^2) (p_k x p_{k+1})`, `int x y dA = 1/24 sum (x_k y_{k+1} +
 /// 2 x_k y_k + 2 x_{k+1} y_{k+1} + x_{k+1} y_k) (p_k x p_{k+1})` minus

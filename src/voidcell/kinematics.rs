@@ -1,6 +1,6 @@
 //! Cell kinematics: the vertex (Bagi 1996, Kuhn 1999) and contact-point
-//! (seed 002, eqs. 16-20) forms of the cell gradient, the assembly mean
-//! (seed 000, eq. 1), and the particle spins at the cells' corners.
+//! (Li et al., eqs. 16-20) forms of the cell gradient, the assembly mean
+//! (Kuhn (slip structures), eq. 1), and the particle spins at the cells' corners.
 
 use super::geometry::contact_fraction;
 use super::{ContactPoint, Means, Motion};
@@ -9,7 +9,7 @@ use crate::graph::ParticleGraph;
 use crate::graph::Sum;
 
 /// `phi v` with the permutation tensor `phi = [[0, 1], [-1, 0]]` of
-/// seed 002 (eq. 17): for an edge vector `e` of a counter-clockwise
+/// Li et al. (eq. 17): for an edge vector `e` of a counter-clockwise
 /// boundary, `phi e` is the outward normal times the edge length.
 #[inline]
 pub(crate) fn phi(v: Vec2) -> Vec2 {
@@ -47,15 +47,15 @@ pub(crate) struct KinematicsOut<'s> {
 /// corner):
 /// - the vertex form `L = (1/A) sum_k (m_k + m_{k+1})/2 (x) phi(p_{k+1} -
 ///   p_k)`, exact for an affine field;
-/// - the contact-point form `L = (1/A) sum_k dU_k (x) phi(v_k)` (seed 002,
+/// - the contact-point form `L = (1/A) sum_k dU_k (x) phi(v_k)` (Li et al.,
 ///   eq. 19 in the crate's sign convention, `e = -L`), with
 ///   `dU_k = m_{k+1} - m_k` the relative motion across the contact on edge
 ///   `k` (plus, when `spins_at` names the contact-point rule, the rotation terms `w_{k+1} perp(c_k -
 ///   p_{k+1}) - w_k perp(c_k - p_k)`) and `v_k` the void vector;
-/// - `|D|` (seed 001, eq. 2) and the mean spin of the distinct corner
+/// - `|D|` (Kuhn (particle rotations), eq. 2) and the mean spin of the distinct corner
 ///   particles;
 ///
-/// and returns the assembly means (seed 000, eq. 1).
+/// and returns the assembly means (Kuhn (slip structures), eq. 1).
 pub(crate) fn cell_kinematics(
     g: &ParticleGraph,
     motion: &Motion,

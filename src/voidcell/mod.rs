@@ -1,5 +1,5 @@
 //! Void-cell analysis: geometry, kinematics and deformation structures of
-//! the faces of the particle graph (seeds 000, 001, 002).
+//! the faces of the particle graph (the three papers).
 //!
 //! One call, [`analyse`], takes a host code's particles, contacts and
 //! motion and a caller workspace of [`workspace_size`] bytes, and returns
@@ -19,7 +19,7 @@
 //!   `delta (r_j - r_i) / (2 (r_i + r_j))`), or sit at the branch midpoint
 //!   ([`ContactPoint::Midpoint`]).
 //! - **Void vectors** run from the contact point to the cell centroid
-//!   (seed 002, after eq. 18).
+//!   (Li et al., after eq. 18).
 //! - **Motion** is a velocity or a displacement per particle; the image of
 //!   particle `j` under shift `n` moves by `u_j + L_cell h n`.
 //! - The vertex and contact-point gradients agree exactly (for any motion)
@@ -102,9 +102,9 @@ pub struct Means {
     /// Total cell area `A = sum A_i` (`det h` on a torus, the enclosed area
     /// in an open domain).
     pub area: Real,
-    /// Mean gradient `L = (1/A) sum A_i L_i` (seed 000, eq. 1).
+    /// Mean gradient `L = (1/A) sum A_i L_i` (Kuhn (slip structures), eq. 1).
     pub gradient: Mat2,
-    /// `|D|` of the mean gradient (seed 001, eq. 2).
+    /// `|D|` of the mean gradient (Kuhn (particle rotations), eq. 2).
     pub d_norm: Real,
     /// Material spin of the mean gradient, `(L21 - L12) / 2`.
     pub material_spin: Real,
@@ -132,10 +132,10 @@ pub struct VoidCells<'a> {
     pub inertia: &'a [Mat2],
     /// Cell gradients `L_i`, vertex form (Bagi 1996, Kuhn 1999).
     pub gradient: &'a [Mat2],
-    /// Cell gradients from the contact-point form (seed 002, eq. 19 with
+    /// Cell gradients from the contact-point form (Li et al., eq. 19 with
     /// the crate's sign, `L = -e`).
     pub contact_gradient: &'a [Mat2],
-    /// `|D_i|`, Frobenius norm of `sym(L_i)` (seed 001, eq. 2).
+    /// `|D_i|`, Frobenius norm of `sym(L_i)` (Kuhn (particle rotations), eq. 2).
     pub d_norm: &'a [Real],
     /// Mean spin of the distinct particles at each cell's corners.
     pub corner_spin: &'a [Real],
@@ -145,12 +145,12 @@ pub struct VoidCells<'a> {
     pub void_vectors: &'a [Vec2],
     /// Assembly means.
     pub means: Means,
-    /// Nearly rigid clusters and rotation statistics (seed 001).
+    /// Nearly rigid clusters and rotation statistics (Kuhn (particle rotations)).
     pub structures: Structures<'a>,
 }
 
 impl VoidCells<'_> {
-    /// `Z = 4 I / A` of cell `f` (seed 002, eq. 8).
+    /// `Z = 4 I / A` of cell `f` (Li et al., eq. 8).
     pub fn z(&self, f: usize) -> Mat2 {
         self.inertia[f] * (4.0 / self.area[f])
     }
@@ -172,7 +172,7 @@ impl VoidCells<'_> {
         0.5 * (l[(1, 0)] - l[(0, 1)])
     }
 
-    /// Deviation `L_i - L` of cell `f` from the assembly mean (seed 000).
+    /// Deviation `L_i - L` of cell `f` from the assembly mean (Kuhn (slip structures)).
     pub fn deviation(&self, f: usize) -> Mat2 {
         self.gradient[f] - self.means.gradient
     }

@@ -1,12 +1,12 @@
-//! Slip-pattern filter (seed 000, eqs. 2-3, with the sign of eq. 3
-//! corrected as DESIGN.md explains) and the deformation-rate ratio
-//! `|D_i| / |D|` (seed 001, eq. 2).
+//! Slip-pattern filter (Kuhn (slip structures), eqs. 2-3, with the sign of eq. 3
+//! corrected, as explained at `slip_pattern`) and the deformation-rate ratio
+//! `|D_i| / |D|` (Kuhn (particle rotations), eq. 2).
 
 use super::VoidCells;
 use crate::geom::{cos, frobenius, sin, Mat2, Real};
 use crate::status::{Result, Status};
 
-/// The two mirror-image slip senses of seed 000, eq. (3).
+/// The two mirror-image slip senses of Kuhn (slip structures), eq. (3).
 #[repr(i32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SlipSense {
@@ -19,7 +19,7 @@ pub enum SlipSense {
 }
 
 /// The slip pattern `Phi(beta, +-) = [[cos b sin b, -+cos^2 b], [+-sin^2 b,
-/// -cos b sin b]]` (seed 000, eq. 3 with the (2,2) sign corrected): the
+/// -cos b sin b]]` (Kuhn (slip structures), eq. 3 with the (2,2) sign corrected): the
 /// outer product `s n^T` of a slip direction and its normal, so it is
 /// traceless (isochoric) with unit Frobenius norm. `beta` in radians.
 pub fn slip_pattern(beta: Real, sense: SlipSense) -> Mat2 {
@@ -31,7 +31,7 @@ pub fn slip_pattern(beta: Real, sense: SlipSense) -> Mat2 {
     Mat2::new(c * s, -pm * c * c, pm * s * s, -c * s)
 }
 
-/// Writes the slip filter of every cell (seed 000, eq. 2):
+/// Writes the slip filter of every cell (Kuhn (slip structures), eq. 2):
 /// `(L_i - L) : Phi / (|L| |Phi|)`, with `L` the assembly mean and `:` the
 /// double contraction `A_pq Phi_pq`, into `out` (one value per cell).
 ///
@@ -64,7 +64,7 @@ pub fn slip_filter(
     Ok(())
 }
 
-/// Writes `|D_i| / |D|` for every cell (seed 001, eq. 2), `|.|` the
+/// Writes `|D_i| / |D|` for every cell (Kuhn (particle rotations), eq. 2), `|.|` the
 /// Frobenius norm of the symmetric part, into `out`.
 ///
 /// Errors: `BufferTooSmall`; `InvalidArgument` when the mean `D` is zero

@@ -1,5 +1,5 @@
-//! Figures: the stress-strain chart (seed 000 Fig. 2a, seed 001 Fig. 1b)
-//! and the maps of void cells and particles (seed 000 Fig. 3, seed 001
+//! Figures: the stress-strain chart (Kuhn (slip structures) Fig. 2a, Kuhn (particle rotations) Fig. 1b)
+//! and the maps of void cells and particles (Kuhn (slip structures) Fig. 3, Kuhn (particle rotations)
 //! Figs. 2 and 3), drawn with plotters into SVG.
 
 use crate::experiment::Loading;
@@ -136,7 +136,7 @@ pub fn cell_map(
 }
 
 /// The particles, filled dark where they rotate counter-clockwise over the
-/// interval (seed 001 Fig. 3), outlined in red where they are among the
+/// interval (Kuhn (particle rotations) Fig. 3), outlined in red where they are among the
 /// most rapidly rotating; rattlers in light grey.
 pub fn spin_map(a: &Analysis, path: &Path) -> DrawResult {
     let st = &a.start;

@@ -1,4 +1,4 @@
-//! The experiment of seeds 000 and 001 end to end: preparation, compaction,
+//! The experiment of both Kuhn papers end to end: preparation, compaction,
 //! biaxial compression with snapshots, through the kernel's protocols.
 
 use crate::scene_file::SceneFile;

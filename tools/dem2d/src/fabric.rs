@@ -1,4 +1,4 @@
-//! The fabric scalars of a snapshot (seed 002): contact-normal and force
+//! The fabric scalars of a snapshot (Li et al.): contact-normal and force
 //! anisotropies, the stress-force-fabric relation's accuracy, void-cell and
 //! void-vector fabrics, and the void-ratio identities, as named values for
 //! `fabric.csv` and the summaries.

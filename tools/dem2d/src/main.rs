@@ -1,4 +1,4 @@
-//! `dem2d`: the experiments of the seeds end to end.
+//! `dem2d`: the experiments of the papers end to end.
 //!
 //! ```text
 //! dem2d run [SCENE.toml] [--quick] [--out DIR] [--force] [--quiet]

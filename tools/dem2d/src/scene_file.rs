@@ -1,4 +1,4 @@
-//! The scene file: everything a run needs, in TOML, with the seeds' scene
+//! The scene file: everything a run needs, in TOML, with the papers' scene
 //! as the default of every field.
 //!
 //! Units are consistent but free; the defaults are in units of D50 (length),
@@ -37,13 +37,13 @@ pub struct SceneFile {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Particles {
-    /// Number of disks (seeds: 4008).
+    /// Number of disks (the papers: 4008).
     pub count: usize,
     /// Weighted median diameter D50 (length).
     pub d50: f64,
-    /// Smallest diameter / D50 (seeds: 0.45).
+    /// Smallest diameter / D50 (the papers: 0.45).
     pub d_min: f64,
-    /// Largest diameter / D50 (seeds: 1.40).
+    /// Largest diameter / D50 (the papers: 1.40).
     pub d_max: f64,
     /// Density (mass / length^3; disks of unit thickness).
     pub density: f64,
@@ -55,9 +55,9 @@ pub struct Particles {
 pub struct Contact {
     /// Normal stiffness (force / length).
     pub kn: f64,
-    /// Tangential stiffness (force / length; seeds: kt = kn).
+    /// Tangential stiffness (force / length; the papers: kt = kn).
     pub kt: f64,
-    /// Friction coefficient during loading (seeds: 0.5).
+    /// Friction coefficient during loading (the papers: 0.5).
     pub mu: f64,
     /// Normal damping ratio (0 = elastic).
     pub damping_ratio: f64,
@@ -90,7 +90,7 @@ pub struct Compaction {
     /// Target mean stress p0 (force / length^2) when `target = "pressure"`
     /// (default 3e-4 kn: nearly elastic at 0.02 %, largely plastic at 0.5 %).
     pub pressure: f64,
-    /// Target void ratio when `target = "void-ratio"` (seed 001: 0.1803).
+    /// Target void ratio when `target = "void-ratio"` (Kuhn (particle rotations): 0.1803).
     pub void_ratio: f64,
     /// Friction coefficient during compaction (lowered to reach a dense
     /// state; restored to `contact.mu` afterwards at constant p0).
@@ -136,11 +136,11 @@ pub struct Loading {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Snapshots {
-    /// Vertical strains at which a snapshot starts (seeds: 0.02 % and 0.5 %).
+    /// Vertical strains at which a snapshot starts (the papers: 0.02 % and 0.5 %).
     pub strains: Vec<f64>,
     /// Strain interval over which motion is taken as position differences.
     pub interval: f64,
-    /// Slip-filter orientation beta (degrees; seed 000: 52).
+    /// Slip-filter orientation beta (degrees; Kuhn (slip structures): 52).
     pub beta_degrees: f64,
     /// Fraction of cells counted as nearly rigid (lowest |D_i|).
     pub rigid_fraction: f64,

@@ -1,5 +1,5 @@
 //! A snapshot: the state at a chosen strain, the motion to a later state
-//! (position differences, as in seed 001) and the void-cell analysis of it.
+//! (position differences, as in Kuhn (particle rotations)) and the void-cell analysis of it.
 
 use dem2d::geom::{Mat2, Real, Vec2};
 use dem2d::graph::{Assembly, Domain};
@@ -143,9 +143,9 @@ pub struct Analysis {
     pub mean_gradient: Mat2,
     /// Graph counts: nodes, edges, cells, rattlers.
     pub counts: [u32; 4],
-    /// Named scalars of the structure analysis (seed 001).
+    /// Named scalars of the structure analysis (Kuhn (particle rotations)).
     pub structures: Vec<(String, Real)>,
-    /// Named fabric values (seed 002), see `crate::fabric`.
+    /// Named fabric values (Li et al.), see `crate::fabric`.
     pub fabric: Vec<(String, Real)>,
 }
 

@@ -78,7 +78,7 @@ fn a_tiny_scene_runs_end_to_end_and_its_outputs_parse() {
     let (_, parts) = csv(&snap.join("particles.csv"));
     assert_eq!(parts.len(), 120);
     // The fabric values: one row under their names; on the torus Euler's
-    // relation and the void-ratio identities (seed 002, eqs. 12-13) hold to
+    // relation and the void-ratio identities (Li et al., eqs. 12-13) hold to
     // rounding, and the stress-force-fabric relation (eq. 2) reproduces
     // the stress to a fraction of the pressure.
     let (fh, fv) = csv(&snap.join("fabric.csv"));

@@ -13,7 +13,7 @@ use dem2d::protocol::{compact, hold_pressure, Compaction, CompactionTarget, Equi
 use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
 
 /// Normal (and tangential) stiffness of the study's packings (force /
-/// length), the seeds' scale.
+/// length), the papers' scale.
 pub const KN: Real = 1.0e5;
 
 /// A captured periodic state in particle-id order.
@@ -108,7 +108,7 @@ impl Packing {
     }
 }
 
-/// The frictional contact model of the seeds with `mu` and damping ratio
+/// The frictional contact model of the papers with `mu` and damping ratio
 /// `zeta`.
 pub fn coulomb(mu: Real, zeta: Real) -> ContactModel {
     ContactModel::LinearCoulomb(LinearCoulomb {
