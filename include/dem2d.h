@@ -99,6 +99,11 @@ enum dem2d_status
   // after the force evaluation a step may begin with). Use a smaller
   // time step or a larger skin.
   DEM2D_STATUS_STEP_TOO_LARGE = 23,
+  // The memory a scene (or another allocation the library makes) needs
+  // could not be allocated; nothing was created or written. Use a
+  // smaller capacity, or `dem2d_scene_size_bytes` and
+  // `dem2d_scene_init_in` with memory of the caller's.
+  DEM2D_STATUS_OUT_OF_MEMORY = 24,
 };
 #ifndef __cplusplus
 typedef int32_t dem2d_status;

@@ -68,6 +68,11 @@ pub enum Status {
     /// after the force evaluation a step may begin with). Use a smaller
     /// time step or a larger skin.
     StepTooLarge = 23,
+    /// The memory a scene (or another allocation the library makes) needs
+    /// could not be allocated; nothing was created or written. Use a
+    /// smaller capacity, or `dem2d_scene_size_bytes` and
+    /// `dem2d_scene_init_in` with memory of the caller's.
+    OutOfMemory = 24,
 }
 
 /// The crate's result type.
@@ -75,7 +80,7 @@ pub type Result<T> = core::result::Result<T, Status>;
 
 impl Status {
     /// Every status, in numeric order.
-    pub const ALL: [Status; 24] = [
+    pub const ALL: [Status; 25] = [
         Status::Ok,
         Status::NullPointer,
         Status::InvalidArgument,
@@ -100,6 +105,7 @@ impl Status {
         Status::Unsupported,
         Status::NotConverged,
         Status::StepTooLarge,
+        Status::OutOfMemory,
     ];
 
     /// Converts a raw integer (from C) into a status, if it names one.
@@ -134,6 +140,7 @@ impl Status {
             Status::Unsupported => "not supported by this build",
             Status::NotConverged => "step cap reached before the criterion was met",
             Status::StepTooLarge => "step moves particles beyond the skin (state restored)",
+            Status::OutOfMemory => "out of memory (nothing created)",
         }
     }
 }

@@ -50,11 +50,15 @@ pub unsafe extern "C" fn dem2d_version(
 ) -> Status {
     boundary::guard(|| {
         let (a, b, c) = crate::VERSION;
-        // SAFETY: checked non-null; the caller lends writable u32s.
+        // SAFETY: checked non-null; the caller lends writable u32s. All
+        // three are checked before the first is written.
         unsafe {
-            *boundary::out(major)? = a;
-            *boundary::out(minor)? = b;
-            *boundary::out(patch)? = c;
+            let (x, y, z) = (
+                boundary::out(major)?,
+                boundary::out(minor)?,
+                boundary::out(patch)?,
+            );
+            (*x, *y, *z) = (a, b, c);
         }
         Ok(())
     })
@@ -98,6 +102,7 @@ pub extern "C" fn dem2d_status_str(status: i32) -> *const core::ffi::c_char {
         Unsupported => "not supported by this build",
         NotConverged => "step cap reached before the criterion was met",
         StepTooLarge => "step moves particles beyond the skin (state restored)",
+        OutOfMemory => "out of memory (nothing created)",
     );
     p as *const core::ffi::c_char
 }

@@ -268,7 +268,8 @@ impl<'a> GraphWork<'a> {
 /// Upper bound on the number of faces of a valid graph with `n_c` edges:
 /// every face has at least three half-edges, so `3 F <= 2 E`.
 pub(crate) fn face_capacity(n_c: usize) -> usize {
-    2 * n_c / 3 + 1
+    // `2 n_c / 3 + 1` without the overflow of `2 n_c`.
+    n_c / 3 * 2 + (n_c % 3) * 2 / 3 + 1
 }
 
 /// Workspace bytes [`build`] needs for `n_p` particles and `n_c` contacts

@@ -26,13 +26,15 @@ impl Capacities {
     /// Generous defaults for `n` particles: 6 pairs per particle (a dense
     /// packing with a skin of 0.1 D50 lists about 3), 8 walls, one wall pair
     /// per particle, two bins per particle.
+    /// (Saturating: a count whose defaults overflow gives capacities that
+    /// [`crate::scene::Scene::size_bytes`] refuses with `CapacityExceeded`.)
     pub fn for_particles(n: usize) -> Capacities {
         Capacities {
             particles: n,
-            pairs: 6 * n + 64,
+            pairs: n.saturating_mul(6).saturating_add(64),
             walls: 8,
-            wall_pairs: n + 16,
-            bins: 2 * n + 64,
+            wall_pairs: n.saturating_add(16),
+            bins: n.saturating_mul(2).saturating_add(64),
         }
     }
 }

@@ -155,9 +155,13 @@ fn statics<'a>(a: &mut Arena<'a>, n: usize) -> Result<Static<'a>> {
 
 fn pair_values<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<PairValues<'a>> {
     Ok(PairValues {
-        hist: a.take(c.pairs * hl)?,
+        hist: a.take(c.pairs.checked_mul(hl).ok_or(Status::CapacityExceeded)?)?,
         force: a.take(c.pairs)?,
-        wall_hist: a.take(c.wall_pairs * hl)?,
+        wall_hist: a.take(
+            c.wall_pairs
+                .checked_mul(hl)
+                .ok_or(Status::CapacityExceeded)?,
+        )?,
         wall_force: a.take(c.wall_pairs)?,
         wall_total: a.take(c.walls)?,
     })
@@ -200,9 +204,14 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
             acc: a.take(n)?,
             acc_w: a.take(n)?,
             bin: a.take(n)?,
-            counts: a.take(c.bins.max(9) + 1)?,
+            counts: a.take(
+                c.bins
+                    .max(9)
+                    .checked_add(1)
+                    .ok_or(Status::CapacityExceeded)?,
+            )?,
             perm: a.take(n)?,
-            rows: a.take(n + 1)?,
+            rows: a.take(n.checked_add(1).ok_or(Status::CapacityExceeded)?)?,
             mag2: a.take(n)?,
         },
     })
@@ -273,7 +282,12 @@ pub struct Scene<'a> {
 
 impl<'a> Scene<'a> {
     /// Bytes a caller buffer must have for [`Scene::init_in`].
+    /// `CapacityExceeded` for more particles than [`Scene::init_in`] takes
+    /// (`u32::MAX / 2`) or a size that overflows `usize`.
     pub fn size_bytes(caps: &Capacities, params: &StepParams) -> Result<usize> {
+        if caps.particles > u32::MAX as usize / 2 {
+            return Err(Status::CapacityExceeded);
+        }
         let mut a = Arena::counting();
         layout(&mut a, caps, params.model.history_len())?;
         Ok(a.used())
@@ -557,12 +571,23 @@ impl<'a> Scene<'a> {
 
 #[cfg(feature = "alloc")]
 impl Scene<'static> {
-    /// A scene owning its storage, allocated once here.
+    /// A scene owning its storage, allocated once here. A size that
+    /// overflows gives `CapacityExceeded`, an allocation that fails
+    /// `OutOfMemory` (never an abort).
     pub fn new(caps: Capacities, params: StepParams, cell: Cell) -> Result<Scene<'static>> {
+        params.validate()?;
+        cell.validate()?;
         let bytes = Scene::size_bytes(&caps, &params)?;
         let words = bytes.div_ceil(8).max(1);
-        let v = alloc::vec![0u64; words].into_boxed_slice();
-        let ptr = alloc::boxed::Box::into_raw(v) as *mut u64;
+        let layout =
+            core::alloc::Layout::array::<u64>(words).map_err(|_| Status::CapacityExceeded)?;
+        // SAFETY: `layout` has a non-zero size (`words >= 1`). The zeroed
+        // block is then owned as a `Box<[u64]>` of `words` values: the
+        // layout is exactly that of such a box, and zero is a valid u64.
+        let ptr = unsafe { alloc::alloc::alloc_zeroed(layout) } as *mut u64;
+        if ptr.is_null() {
+            return Err(Status::OutOfMemory);
+        }
         // SAFETY: the allocation lives until `Drop` frees it, after the last
         // use of the slices carved from it; it is 8-aligned (u64) and
         // `words * 8 >= bytes`.

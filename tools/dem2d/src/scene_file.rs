@@ -244,6 +244,12 @@ impl Default for Snapshots {
     }
 }
 
+/// The most disks a scene file may ask for: a run holds about 2 kB per
+/// disk (the scene's double-buffered arrays, its pair list and the
+/// protocol's), so this bounds it to some 20 GB, refused before anything
+/// is allocated or written instead of failing part way.
+pub const MAX_COUNT: usize = 10_000_000;
+
 /// A field that is out of range, by its dotted name.
 fn bad(errors: &mut String, field: &str, value: impl std::fmt::Display, want: &str) {
     let _ = writeln!(errors, "  {field} = {value}: must be {want}");
@@ -279,8 +285,13 @@ impl SceneFile {
     pub fn validate(&self) -> Result<(), String> {
         let mut e = String::new();
         let p = &self.particles;
-        if p.count < 16 {
-            bad(&mut e, "particles.count", p.count, "at least 16");
+        if !(16..=MAX_COUNT).contains(&p.count) {
+            bad(
+                &mut e,
+                "particles.count",
+                p.count,
+                &format!("in [16, {MAX_COUNT}]"),
+            );
         }
         let pos = |e: &mut String, f: &str, v: f64| {
             if !(v.is_finite() && v > 0.0) {
