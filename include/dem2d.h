@@ -527,7 +527,10 @@ dem2d_status dem2d_contact_law_history_len(const struct dem2d_contact_law *law, 
 // masses `<= 0` (`NON_POSITIVE_VALUE`), `dt < 0` or a bad law
 // (`INVALID_ARGUMENT`), an output overlapping another array
 // (`INVALID_ARGUMENT`), an overlap beyond the limit
-// (`OVERLAP_TOO_LARGE`).
+// (`OVERLAP_TOO_LARGE`), a force, torque or history that would not be
+// finite (`NON_FINITE_STATE`). Inputs up to `1e30` in magnitude (masses
+// included) always give finite results; beyond, every pair is first
+// evaluated alone into temporaries (twice the cost) to decide this.
 //
 // Ownership: every pointer, including those inside the structs, is
 // borrowed for the call only; the caller allocates and frees everything.
@@ -619,7 +622,9 @@ dem2d_status dem2d_integrate_kick(const struct dem2d_integrate_params *params,
 // Use a fraction of it (the scene's default is 0.1).
 //
 // Errors (nothing written): NULL pointers, an empty array
-// (`LENGTH_MISMATCH`), NaN or infinity, inverse masses `<= 0`, a bad law.
+// (`LENGTH_MISMATCH`), NaN or infinity, inverse masses `<= 0`, a bad law,
+// masses and stiffnesses so extreme that the step is infinite or
+// rounds to zero (`NON_FINITE_STATE`).
 //
 // Ownership: everything is borrowed for the call only. Thread-safe.
 //
@@ -647,7 +652,7 @@ dem2d_status dem2d_critical_time_step(const struct dem2d_contact_law *law,
 // Errors (nothing written): NULL pointers, wrong lengths, indices out of
 // range, NaN or infinity, `volume <= 0` or inverse masses `<= 0`
 // (`NON_POSITIVE_VALUE`), a loaded pair whose centres coincide
-// (`INVALID_ARGUMENT`).
+// (`INVALID_ARGUMENT`), a stress that is not finite (`NON_FINITE_STATE`).
 //
 // Ownership: everything is borrowed for the call only. Thread-safe.
 //
@@ -846,7 +851,9 @@ dem2d_status dem2d_scene_run(struct dem2d_scene *scene,
                              struct dem2d_step_stats *stats);
 
 // The pair critical time step of the scene (two smallest masses), into
-// `*dt`.
+// `*dt`: infinity for an empty scene. For a scene with disks, a step
+// that is infinite or rounds to zero (extreme masses or stiffness) gives
+// `DEM2D_STATUS_NON_FINITE_STATE`.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -895,7 +902,9 @@ dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, si
 dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, size_t len);
 
 // The average contact stress (tension positive), row-major into
-// `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+// `sigma[4]`; with `kinetic != 0` the kinetic term is included. A stress
+// that is not finite gives `DEM2D_STATUS_NON_FINITE_STATE` (nothing
+// written).
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -1074,7 +1083,10 @@ dem2d_status dem2d_voidcell_max_cells(size_t n_contacts, size_t *cells);
 // (`EMPTY_GRAPH`), crossing branch vectors (`NON_PLANAR_GRAPH`), a
 // workspace that is too small (`BUFFER_TOO_SMALL`) or not 8-byte aligned
 // (`MISALIGNED_BUFFER`), a table that overlaps an input or the workspace
-// (`INVALID_ARGUMENT`), options out of range (`INVALID_ARGUMENT`).
+// (`INVALID_ARGUMENT`), options out of range (`INVALID_ARGUMENT`), a
+// void cell of zero or negative area (`ZERO_AREA_CELL`), a result that
+// is not finite, of a motion near the largest floats
+// (`NON_FINITE_STATE`; nothing written, `*n_cells` neither).
 //
 // Ownership: every pointer is borrowed for the call only; the caller
 // allocates and frees the workspace and the tables. Thread-safe as long as

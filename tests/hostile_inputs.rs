@@ -116,6 +116,321 @@ fn version_writes_nothing_on_a_null_pointer() {
     assert_eq!((a, b, c), dem2d::VERSION);
 }
 
+fn cs(v: &[f64]) -> dem2d_slice_f64 {
+    dem2d_slice_f64 {
+        data: if v.is_empty() {
+            core::ptr::null()
+        } else {
+            v.as_ptr()
+        },
+        len: v.len(),
+    }
+}
+
+fn ms(v: &mut [f64]) -> dem2d_slice_mut_f64 {
+    dem2d_slice_mut_f64 {
+        data: if v.is_empty() {
+            core::ptr::null_mut()
+        } else {
+            v.as_mut_ptr()
+        },
+        len: v.len(),
+    }
+}
+
+fn cu(v: &[u32]) -> dem2d_slice_u32 {
+    dem2d_slice_u32 {
+        data: v.as_ptr(),
+        len: v.len(),
+    }
+}
+
+fn ci(v: &[i32]) -> dem2d_slice_i32 {
+    dem2d_slice_i32 {
+        data: if v.is_empty() {
+            core::ptr::null()
+        } else {
+            v.as_ptr()
+        },
+        len: v.len(),
+    }
+}
+
+fn coulomb(kn: f64) -> dem2d_contact_law {
+    dem2d_contact_law {
+        kind: DEM2D_LAW_LINEAR_COULOMB,
+        kn,
+        kt: 0.8 * kn,
+        mu: 0.4,
+        damping_ratio: 0.3,
+    }
+}
+
+/// Two overlapping disks through `dem2d_contact_forces` with velocities
+/// `v`, stiffness `kn` and inverse masses `im`: the status, and whether
+/// the outputs (history, pair force, force, torque, stats) are unchanged.
+fn two_disk_forces(v: f64, kn: f64, im: f64) -> (Status, bool, Vec<f64>) {
+    let law = coulomb(kn);
+    let frame = dem2d_frame {
+        h: [10.0, 0.0, 0.0, 10.0],
+        l: [0.0; 4],
+        dt: 1.0e-3,
+        max_overlap_fraction: 0.5,
+    };
+    let x = [1.0, 1.0, 1.9, 1.0];
+    let vel = [v, -v, -v, v];
+    let w = [0.5 * v, -0.5 * v];
+    let r = [0.5, 0.5];
+    let imass = [im, im];
+    let bodies = dem2d_bodies {
+        x: cs(&x),
+        v: cs(&vel),
+        omega: cs(&w),
+        radius: cs(&r),
+        inv_mass: cs(&imass),
+    };
+    let pr = [0u32, 1];
+    let pl = dem2d_pair_list {
+        pairs: cu(&pr),
+        shifts: ci(&[]),
+    };
+    let mut hist = [0.25];
+    let mut pf = [7.0, 7.0];
+    let mut f = [1.0, 2.0, 3.0, 4.0];
+    let mut t = [5.0, 6.0];
+    let before = (hist, pf, f, t);
+    let mut st = dem2d_force_stats {
+        contacts: 99,
+        force_sum: 9.0,
+        max_overlap_ratio: 9.0,
+    };
+    // SAFETY: live arrays of the documented lengths.
+    let s = unsafe {
+        dem2d_contact_forces(
+            &law,
+            &frame,
+            &bodies,
+            &pl,
+            ms(&mut hist),
+            ms(&mut pf),
+            ms(&mut f),
+            ms(&mut t),
+            &mut st,
+        )
+    };
+    let same = (hist, pf, f, t) == before && st.contacts == 99;
+    let all: Vec<f64> = hist
+        .iter()
+        .chain(&pf)
+        .chain(&f)
+        .chain(&t)
+        .copied()
+        .collect();
+    (s, same, all)
+}
+
+/// Velocities of 1e308 give infinite dashpot forces: refused with
+/// `NON_FINITE_STATE` and nothing written, on both sides of the cheap
+/// bound (a stiff law with light disks takes the two-pass path too).
+#[test]
+fn contact_forces_refuse_non_finite_results_and_write_nothing() {
+    for (v, kn, im) in [
+        (1.0e308, 1.0e4, 1.0),
+        (-1.0e308, 1.0e4, 1.0),
+        (1.0e200, 1.0e200, 1.0e-200),
+    ] {
+        let (s, same, _) = two_disk_forces(v, kn, im);
+        assert_eq!(s, Status::NonFiniteState, "{v} {kn} {im}");
+        assert!(same, "{v} {kn} {im}: an output was written");
+    }
+    // Beyond the cheap bound but finite: evaluated, and finite.
+    for (v, kn, im) in [(1.0e40, 1.0e4, 1.0), (1.0, 1.0e40, 1.0e-35)] {
+        let (s, same, all) = two_disk_forces(v, kn, im);
+        assert_eq!(s, Status::Ok, "{v} {kn} {im}");
+        assert!(!same);
+        assert!(all.iter().all(|x| x.is_finite()), "{all:?}");
+    }
+    let (s, _, all) = two_disk_forces(0.1, 1.0e4, 1.0);
+    assert_eq!(s, Status::Ok);
+    assert!(all.iter().all(|x| x.is_finite()));
+}
+
+#[test]
+fn contact_stress_refuses_a_non_finite_stress() {
+    let x = [0.0, 0.0, 9.0, 0.0];
+    let pr = [0u32, 1];
+    let pl = dem2d_pair_list {
+        pairs: cu(&pr),
+        shifts: ci(&[]),
+    };
+    for (pf, v, im) in [
+        ([1.0e308, 0.0], vec![], vec![]),
+        ([1.0, 1.0e308], vec![], vec![]),
+        ([1.0, 0.0], vec![1.0e200, 0.0, 0.0, 0.0], vec![1.0, 1.0]),
+    ] {
+        let mut sigma = [3.0; 4];
+        // SAFETY: live arrays of the documented lengths.
+        let s = unsafe {
+            dem2d_contact_stress(
+                cs(&x),
+                &pl,
+                cs(&pf),
+                core::ptr::null(),
+                1.0,
+                cs(&v),
+                cs(&im),
+                sigma.as_mut_ptr(),
+            )
+        };
+        assert_eq!(s, Status::NonFiniteState, "{pf:?} {v:?}");
+        assert_eq!(sigma, [3.0; 4]);
+    }
+}
+
+#[test]
+fn critical_time_step_refuses_an_infinite_or_zero_step() {
+    for (kn, im) in [(1.0e-10, 1.0e-310), (1.0e300, 1.0e300)] {
+        let law = coulomb(kn);
+        let ims = [im, im];
+        let mut dt = 5.0;
+        // SAFETY: live array and out-pointer.
+        let s = unsafe { dem2d_critical_time_step(&law, cs(&ims), &mut dt) };
+        assert_eq!(s, Status::NonFiniteState, "{kn} {im}");
+        assert_eq!(dt, 5.0);
+    }
+}
+
+/// A scene of two disks, one of them moving at `v`, through the handle.
+fn two_disk_scene(v: f64) -> *mut dem2d_scene {
+    let mut c = config(4);
+    c.cell = [10.0, 0.0, 0.0, 10.0];
+    let mut h = core::ptr::null_mut();
+    // SAFETY: valid pointers; the handle is released by the caller.
+    unsafe {
+        assert_eq!(dem2d_scene_new(&c, &mut h), Status::Ok);
+        assert_eq!(
+            dem2d_scene_add_disk(h, 2.0, 2.0, 0.5, 1.0, core::ptr::null_mut()),
+            Status::Ok
+        );
+        assert_eq!(
+            dem2d_scene_add_disk(h, 6.0, 6.0, 0.5, 1.0, core::ptr::null_mut()),
+            Status::Ok
+        );
+        assert_eq!(dem2d_scene_set_motion(h, 1, v, 0.0, 0.0), Status::Ok);
+    }
+    h
+}
+
+#[test]
+fn scene_stress_refuses_a_non_finite_stress() {
+    let h = two_disk_scene(1.0e200);
+    let mut sigma = [3.0; 4];
+    // SAFETY: a live handle and 4 doubles.
+    unsafe {
+        assert_eq!(
+            dem2d_scene_stress(h, 1, sigma.as_mut_ptr()),
+            Status::NonFiniteState
+        );
+        assert_eq!(sigma, [3.0; 4]);
+        assert_eq!(dem2d_scene_stress(h, 0, sigma.as_mut_ptr()), Status::Ok);
+        assert_eq!(sigma, [0.0; 4]);
+        assert_eq!(dem2d_scene_free(h), Status::Ok);
+    }
+}
+
+/// A 4 x 4 periodic square lattice with motion `u`: the analysis status
+/// and whether the tables, the count and the summary are untouched.
+fn lattice_analysis(u: f64) -> (Status, bool) {
+    let n = 4usize;
+    let mut x = Vec::new();
+    let (mut pr, mut sh, mut fo) = (Vec::new(), Vec::new(), Vec::new());
+    for j in 0..n {
+        for i in 0..n {
+            x.extend([i as f64, j as f64]);
+            let a = (j * n + i) as u32;
+            pr.extend([a, (j * n + (i + 1) % n) as u32]);
+            sh.extend([(i + 1 == n) as i32, 0]);
+            pr.extend([a, (((j + 1) % n) * n + i) as u32]);
+            sh.extend([0, (j + 1 == n) as i32]);
+            fo.extend([1.0, 1.0]);
+        }
+    }
+    let r = vec![0.5; n * n];
+    let motion: Vec<f64> = (0..2 * n * n)
+        .map(|k| if k % 3 == 0 { u } else { -u })
+        .collect();
+    let spins = vec![0.0; n * n];
+    let inp = dem2d_voidcell_input {
+        positions: cs(&x),
+        radii: cs(&r),
+        pairs: cu(&pr),
+        shifts: ci(&sh),
+        normal_forces: cs(&fo),
+        periodic: 1,
+        h: [4.0, 0.0, 0.0, 4.0],
+        cell_gradient: [1.0e-3, 0.0, 0.0, -1.0e-3],
+        motion: cs(&motion),
+        spins: cs(&spins),
+    };
+    let mut bytes = 0;
+    // SAFETY: a valid out-pointer.
+    unsafe { dem2d_voidcell_workspace_size(n * n, pr.len() / 2, &mut bytes) };
+    let mut ws = vec![0u64; bytes / 8 + 1];
+    let m = 64;
+    let mut area = vec![-1.0; m];
+    let mut cen = vec![-1.0; 2 * m];
+    let mut grad = vec![-1.0; 4 * m];
+    let mut dn = vec![-1.0; m];
+    let mut sp = vec![-1.0; m];
+    let mut slip = vec![-1.0; m];
+    let mut val = vec![7u32; m];
+    let cells = dem2d_voidcell_cells {
+        area: ms(&mut area),
+        valence: dem2d_slice_mut_u32 {
+            data: val.as_mut_ptr(),
+            len: m,
+        },
+        centroid: ms(&mut cen),
+        gradient: ms(&mut grad),
+        d_norm: ms(&mut dn),
+        material_spin: ms(&mut sp),
+        slip: ms(&mut slip),
+    };
+    let mut count = 12345usize;
+    let mut sum = core::mem::MaybeUninit::<dem2d_voidcell_summary>::zeroed();
+    // SAFETY: live arrays of the documented lengths.
+    let s = unsafe {
+        dem2d_voidcell_analyse(
+            &inp,
+            core::ptr::null(),
+            ws.as_mut_ptr() as *mut core::ffi::c_void,
+            ws.len() * 8,
+            &cells,
+            &mut count,
+            sum.as_mut_ptr(),
+        )
+    };
+    // SAFETY: zero bytes are a valid summary.
+    let sum = unsafe { sum.assume_init() };
+    let untouched = count == 12345
+        && sum.cells == 0
+        && val.iter().all(|v| *v == 7)
+        && [&area, &cen, &grad, &dn, &sp, &slip]
+            .iter()
+            .all(|t| t.iter().all(|v| *v == -1.0));
+    (s, untouched)
+}
+
+#[test]
+fn voidcell_analysis_refuses_non_finite_results_and_writes_nothing() {
+    let (s, untouched) = lattice_analysis(1.0e308);
+    assert_eq!(s, Status::NonFiniteState);
+    assert!(untouched);
+    let (s, untouched) = lattice_analysis(0.01);
+    assert_eq!(s, Status::Ok);
+    assert!(!untouched);
+}
+
 #[allow(dead_code)]
 fn unused() -> (Mat2, Vec2, Disk) {
     (

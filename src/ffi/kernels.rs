@@ -197,6 +197,129 @@ fn check_overlaps(
     Ok(())
 }
 
+/// Magnitudes up to which no force, torque or history of a linear law can
+/// overflow: each is a product of at most five inputs (or of a mass and a
+/// stiffness under a root), shifts add at most `2^32` cell vectors, and a
+/// sum over `2^64` pairs of values below `1e180` is still finite.
+const MODERATE: Real = 1.0e30;
+
+/// The larger of `m` and `|x|`, NaN when either is (`f64::max` would drop
+/// a NaN).
+fn top(m: Real, x: Real) -> Real {
+    if x.abs() > m || x.is_nan() {
+        x.abs()
+    } else {
+        m
+    }
+}
+
+fn max_abs(v: &[Real]) -> Real {
+    v.iter().fold(0.0, |m, x| top(m, *x))
+}
+
+fn max_abs2(v: &[Vec2]) -> Real {
+    v.iter().fold(0.0, |m, x| top(top(m, x.x), x.y))
+}
+
+/// True when every input of a force evaluation is within [`MODERATE`]
+/// (and every mass too): then every result is finite, with no need to
+/// compute it twice.
+fn moderate(
+    m: &ContactModel,
+    b: &BodiesIn,
+    fr: &dem2d_frame,
+    hist: &[Real],
+    f: &[Vec2],
+    t: &[Real],
+) -> bool {
+    let law = match m {
+        ContactModel::Frictionless(l) => l.kn,
+        ContactModel::LinearCoulomb(l) => l.kn.max(l.kt).max(l.mu),
+    };
+    let largest = [
+        law,
+        max_abs(&fr.h),
+        max_abs(&fr.l),
+        fr.dt,
+        max_abs2(b.x),
+        max_abs2(b.v),
+        max_abs(b.omega),
+        max_abs(b.radius),
+        max_abs(b.inv_mass),
+        max_abs(hist),
+        max_abs2(f),
+        max_abs(t),
+    ]
+    .iter()
+    .fold(0.0, |a, x| top(a, *x));
+    let smallest = b.inv_mass.iter().fold(Real::INFINITY, |a, x| a.min(*x));
+    largest <= MODERATE && smallest >= 1.0 / MODERATE
+}
+
+/// Evaluates every pair alone into temporaries and refuses with
+/// `NON_FINITE_STATE` when a result, or a bound on the sums of forces and
+/// torques the real evaluation adds up, is not finite: the slow path of an
+/// evaluation whose inputs are not [`moderate`]; the caller's arrays are
+/// not touched.
+#[allow(clippy::too_many_arguments)]
+fn probe_forces<L: ContactLaw>(
+    law: &L,
+    b: &BodiesIn,
+    fr: &Frame,
+    pairs: &[[u32; 2]],
+    shifts: &[Shift],
+    hist: &[Real],
+    f: &[Vec2],
+    t: &[Real],
+) -> Result<()> {
+    let hl = L::HISTORY;
+    let (mut sum_f, mut sum_t): (Real, Real) = (0.0, 0.0);
+    for (p, &[i, j]) in pairs.iter().enumerate() {
+        let n = crate::geom::shift_at(shifts, p);
+        let (i, j) = (i as usize, j as usize);
+        let m = if i == j { 1 } else { 2 };
+        let x = [b.x[i], b.x[j]];
+        let v = [b.v[i], b.v[j]];
+        let w = [b.omega[i], b.omega[j]];
+        let r = [b.radius[i], b.radius[j]];
+        let im = [b.inv_mass[i], b.inv_mass[j]];
+        let mut h = [0.0; crate::forces::MAX_HISTORY];
+        h[..hl].copy_from_slice(&hist[p * hl..(p + 1) * hl]);
+        let (mut pf, mut lf, mut lt) = ([[0.0; 2]; 1], [Vec2::zeros(); 2], [0.0; 2]);
+        let one = Bodies {
+            x: &x[..m],
+            v: &v[..m],
+            v_eval: &[],
+            omega: &w[..m],
+            radius: &r[..m],
+            inv_mass: &im[..m],
+        };
+        let pair = [[0, (m - 1) as u32]];
+        pair_forces(
+            law,
+            &one,
+            fr,
+            &pair,
+            &[n],
+            &mut h[..hl],
+            &mut pf,
+            &mut lf[..m],
+            &mut lt[..m],
+        )?;
+        let (a, c, d) = (max_abs(&h[..hl]), max_abs(&pf[0]), max_abs2(&lf[..m]));
+        if !(a.is_finite() && c.is_finite() && d.is_finite()) {
+            return Err(Status::NonFiniteState);
+        }
+        sum_f += 2.0 * d;
+        sum_t += max_abs(&lt[..m]) * 2.0;
+    }
+    let bound = (max_abs2(f) + sum_f).max(max_abs(t) + sum_t);
+    if !(bound <= Real::MAX / 4.0) {
+        return Err(Status::NonFiniteState);
+    }
+    Ok(())
+}
+
 #[allow(clippy::too_many_arguments)]
 fn run_forces<L: ContactLaw>(
     law: &L,
@@ -279,7 +402,10 @@ pub unsafe extern "C" fn dem2d_contact_law_history_len(
 /// masses `<= 0` (`NON_POSITIVE_VALUE`), `dt < 0` or a bad law
 /// (`INVALID_ARGUMENT`), an output overlapping another array
 /// (`INVALID_ARGUMENT`), an overlap beyond the limit
-/// (`OVERLAP_TOO_LARGE`).
+/// (`OVERLAP_TOO_LARGE`), a force, torque or history that would not be
+/// finite (`NON_FINITE_STATE`). Inputs up to `1e30` in magnitude (masses
+/// included) always give finite results; beyond, every pair is first
+/// evaluated alone into temporaries (twice the cost) to decide this.
 ///
 /// Ownership: every pointer, including those inside the structs, is
 /// borrowed for the call only; the caller allocates and frees everything.
@@ -371,6 +497,16 @@ pub unsafe extern "C" fn dem2d_contact_forces(
             radius: b.radius,
             inv_mass: b.inv_mass,
         };
+        if !moderate(&model, &b, &fr, hist, f, t) {
+            match model {
+                ContactModel::Frictionless(l) => {
+                    probe_forces(&l, &b, &frame, prs, shf, hist, f, t)?
+                }
+                ContactModel::LinearCoulomb(l) => {
+                    probe_forces(&l, &b, &frame, prs, shf, hist, f, t)?
+                }
+            }
+        }
         // SAFETY: `[f64; 2]` has the layout of two consecutive doubles.
         let pf2 = unsafe { core::slice::from_raw_parts_mut(pf.as_mut_ptr() as *mut [Real; 2], np) };
         let st = match model {
@@ -674,7 +810,9 @@ pub unsafe extern "C" fn dem2d_integrate_kick(
 /// Use a fraction of it (the scene's default is 0.1).
 ///
 /// Errors (nothing written): NULL pointers, an empty array
-/// (`LENGTH_MISMATCH`), NaN or infinity, inverse masses `<= 0`, a bad law.
+/// (`LENGTH_MISMATCH`), NaN or infinity, inverse masses `<= 0`, a bad law,
+/// masses and stiffnesses so extreme that the step is infinite or
+/// rounds to zero (`NON_FINITE_STATE`).
 ///
 /// Ownership: everything is borrowed for the call only. Thread-safe.
 ///
@@ -696,7 +834,11 @@ pub unsafe extern "C" fn dem2d_critical_time_step(
         positive(im)?;
         let (kn, kt) = m.stiffness();
         let (m1, m2) = crate::timestep::two_smallest_masses(im);
-        *dst = pair_critical_step(kn, kt, m.damping_ratio(), m1, m2);
+        let step = pair_critical_step(kn, kt, m.damping_ratio(), m1, m2);
+        if !(step.is_finite() && step > 0.0) {
+            return Err(Status::NonFiniteState);
+        }
+        *dst = step;
         Ok(())
     })
 }
@@ -718,7 +860,7 @@ pub unsafe extern "C" fn dem2d_critical_time_step(
 /// Errors (nothing written): NULL pointers, wrong lengths, indices out of
 /// range, NaN or infinity, `volume <= 0` or inverse masses `<= 0`
 /// (`NON_POSITIVE_VALUE`), a loaded pair whose centres coincide
-/// (`INVALID_ARGUMENT`).
+/// (`INVALID_ARGUMENT`), a stress that is not finite (`NON_FINITE_STATE`).
 ///
 /// Ownership: everything is borrowed for the call only. Thread-safe.
 ///
@@ -805,7 +947,11 @@ pub unsafe extern "C" fn dem2d_contact_stress(
         for (k, vk) in vs.iter().enumerate() {
             s -= outer(*vk, *vk) / im[k];
         }
-        dst.copy_from_slice(&rows(&(s / volume)));
+        let sigma = rows(&(s / volume));
+        if !sigma.iter().all(|v| v.is_finite()) {
+            return Err(Status::NonFiniteState);
+        }
+        dst.copy_from_slice(&sigma);
         Ok(())
     })
 }

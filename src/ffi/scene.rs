@@ -555,7 +555,9 @@ pub unsafe extern "C" fn dem2d_scene_run(
 }
 
 /// The pair critical time step of the scene (two smallest masses), into
-/// `*dt`.
+/// `*dt`: infinity for an empty scene. For a scene with disks, a step
+/// that is infinite or rounds to zero (extreme masses or stiffness) gives
+/// `DEM2D_STATUS_NON_FINITE_STATE`.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -577,7 +579,12 @@ pub unsafe extern "C" fn dem2d_scene_critical_time_step(
         // SAFETY: handle and out-pointer contracts.
         unsafe {
             let s = handle(scene)?;
-            *out(dt)? = s.critical_time_step();
+            let d = out(dt)?;
+            let step = s.critical_time_step();
+            if !(step.is_finite() && step > 0.0) && !s.is_empty() {
+                return Err(Status::NonFiniteState);
+            }
+            *d = step;
         }
         Ok(())
     })
@@ -643,7 +650,9 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 }
 
 /// The average contact stress (tension positive), row-major into
-/// `sigma[4]`; with `kinetic != 0` the kinetic term is included.
+/// `sigma[4]`; with `kinetic != 0` the kinetic term is included. A stress
+/// that is not finite gives `DEM2D_STATUS_NON_FINITE_STATE` (nothing
+/// written).
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -667,7 +676,11 @@ pub unsafe extern "C" fn dem2d_scene_stress(
         let s = unsafe { handle(scene)? };
         let dst = unsafe { slice_mut(sigma, 4)? };
         let m = s.stress(kinetic != 0);
-        dst.copy_from_slice(&[m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]]);
+        let sigma = [m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]];
+        if !sigma.iter().all(|v| v.is_finite()) {
+            return Err(Status::NonFiniteState);
+        }
+        dst.copy_from_slice(&sigma);
         Ok(())
     })
 }

@@ -227,6 +227,32 @@ pub unsafe extern "C" fn dem2d_voidcell_max_cells(n_contacts: usize, cells: *mut
     })
 }
 
+/// True when every result the call may copy out is finite: one sum per
+/// table (a sum is finite only when each term is) and the summary's
+/// values.
+fn results_finite(vc: &voidcell::VoidCells) -> bool {
+    let sum = |v: &[f64]| v.iter().sum::<f64>();
+    let m = &vc.means;
+    let st = &vc.structures.stats;
+    let probes = [
+        sum(vc.area),
+        vc.centroid.iter().map(|c| c.x + c.y).sum(),
+        vc.gradient.iter().map(|l| l.sum()).sum(),
+        sum(vc.d_norm),
+        (0..vc.area.len()).map(|k| vc.material_spin(k)).sum(),
+        m.area,
+        m.gradient.sum(),
+        m.d_norm,
+        m.material_spin,
+        m.particle_spin,
+        st.d50,
+        st.spin_match_fraction,
+        st.low_valence,
+        st.high_valence,
+    ];
+    probes.iter().all(|p| p.is_finite())
+}
+
 fn options_in(o: &dem2d_voidcell_options) -> Result<(Options, f64, SlipSense)> {
     finite(&[
         o.force_threshold,
@@ -291,7 +317,10 @@ fn options_in(o: &dem2d_voidcell_options) -> Result<(Options, f64, SlipSense)> {
 /// (`EMPTY_GRAPH`), crossing branch vectors (`NON_PLANAR_GRAPH`), a
 /// workspace that is too small (`BUFFER_TOO_SMALL`) or not 8-byte aligned
 /// (`MISALIGNED_BUFFER`), a table that overlaps an input or the workspace
-/// (`INVALID_ARGUMENT`), options out of range (`INVALID_ARGUMENT`).
+/// (`INVALID_ARGUMENT`), options out of range (`INVALID_ARGUMENT`), a
+/// void cell of zero or negative area (`ZERO_AREA_CELL`), a result that
+/// is not finite, of a motion near the largest floats
+/// (`NON_FINITE_STATE`; nothing written, `*n_cells` neither).
 ///
 /// Ownership: every pointer is borrowed for the call only; the caller
 /// allocates and frees the workspace and the tables. Thread-safe as long as
@@ -409,6 +438,9 @@ pub unsafe extern "C" fn dem2d_voidcell_analyse(
         }
         let vc = voidcell::analyse(&asm, &motion, &opts, ws)?;
         let nf = vc.area.len();
+        if !results_finite(&vc) {
+            return Err(Status::NonFiniteState);
+        }
         if let Some(t) = t {
             let small = |len: usize, per: usize| len != 0 && len < nf * per;
             if small(t.0.len(), 1)

@@ -37,7 +37,8 @@ pub fn slip_pattern(beta: Real, sense: SlipSense) -> Mat2 {
 ///
 /// Errors: `BufferTooSmall` when `out` is shorter than the cell count,
 /// `NonFiniteInput` for a non-finite `beta`, `InvalidArgument` when the
-/// mean gradient is zero (the filter is then undefined).
+/// mean gradient is zero (the filter is then undefined), `NonFiniteState`
+/// when a value would not be finite; `out` is written only on success.
 pub fn slip_filter(
     cells: &VoidCells,
     beta: Real,
@@ -58,8 +59,14 @@ pub fn slip_filter(
     }
     let phi = slip_pattern(beta, sense);
     let scale = norm * frobenius(&phi);
+    let value = |l: &Mat2| (l - mean).component_mul(&phi).sum() / scale;
+    // A first pass only sums, so that a non-finite value (of gradients
+    // near the largest floats) writes nothing.
+    if !cells.gradient.iter().map(value).sum::<Real>().is_finite() {
+        return Err(Status::NonFiniteState);
+    }
     for (o, l) in out.iter_mut().zip(cells.gradient) {
-        *o = (l - mean).component_mul(&phi).sum() / scale;
+        *o = value(l);
     }
     Ok(())
 }
