@@ -431,11 +431,194 @@ fn voidcell_analysis_refuses_non_finite_results_and_writes_nothing() {
     assert!(!untouched);
 }
 
-#[allow(dead_code)]
-fn unused() -> (Mat2, Vec2, Disk) {
-    (
-        Mat2::zeros(),
-        Vec2::zeros(),
-        Disk::at_rest(Vec2::zeros(), 1.0, 1.0),
-    )
+/// Every per-particle array of a scene in id order, as bits.
+fn by_id(sc: &Scene) -> Vec<Vec<u64>> {
+    let n = sc.len();
+    let mut out = vec![vec![0u64; n]; 9];
+    for (k, &id) in sc.ids().iter().enumerate() {
+        let i = id as usize;
+        let (x, v) = (sc.positions()[k], sc.velocities()[k]);
+        let row = [
+            x.x,
+            x.y,
+            v.x,
+            v.y,
+            sc.angles()[k],
+            sc.spins()[k],
+            sc.radii()[k],
+            sc.inverse_masses()[k],
+            sc.inverse_inertias()[k],
+        ];
+        for (a, r) in out.iter_mut().zip(row) {
+            a[i] = r.to_bits();
+        }
+    }
+    out
+}
+
+/// Every array of a scene in its current order, with the cell, time and
+/// step count, as bits.
+fn everything(sc: &Scene) -> Vec<Vec<u64>> {
+    let b = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    let b2 = |v: &[Vec2]| {
+        v.iter()
+            .flat_map(|x| [x.x.to_bits(), x.y.to_bits()])
+            .collect()
+    };
+    let (pairs, shifts) = sc.pairs();
+    let c = sc.cell();
+    vec![
+        b2(sc.positions()),
+        b2(sc.velocities()),
+        b(sc.angles()),
+        b(sc.spins()),
+        b2(sc.forces()),
+        b(sc.torques()),
+        b(sc.radii()),
+        b(sc.inverse_masses()),
+        b(sc.inverse_inertias()),
+        sc.ids().iter().map(|i| *i as u64).collect(),
+        pairs
+            .iter()
+            .flat_map(|p| [p[0] as u64, p[1] as u64])
+            .collect(),
+        shifts
+            .iter()
+            .flat_map(|p| [p[0] as u64, p[1] as u64])
+            .collect(),
+        sc.pair_forces()
+            .iter()
+            .flat_map(|f| [f[0].to_bits(), f[1].to_bits()])
+            .collect(),
+        b(sc.pair_histories()),
+        b(c.h.as_slice()),
+        b(c.l.as_slice()),
+        b(&[c.origin.x, c.origin.y, sc.time()]),
+        vec![sc.steps()],
+    ]
+}
+
+/// A periodic 10 x 10 cell (origin `(1, -2)`) with touching disks, some
+/// added outside the cell and some with velocities of -0.0.
+fn refusable(max_pairs: usize, skin: f64) -> Scene<'static> {
+    refusable_in(max_pairs, skin, true)
+}
+
+/// [`refusable`], in an open box of the same place and size when not
+/// `periodic`.
+fn refusable_in(max_pairs: usize, skin: f64, periodic: bool) -> Scene<'static> {
+    let mut p = StepParams::new(ContactModel::LinearCoulomb(dem2d::contact::LinearCoulomb {
+        kn: 1.0e4,
+        kt: 1.0e4,
+        mu: 0.5,
+        damping_ratio: 0.1,
+    }));
+    p.skin = skin;
+    let mut caps = Capacities::for_particles(16);
+    caps.pairs = max_pairs;
+    let mut cell = Cell::periodic_rect(10.0, 10.0);
+    cell.origin = Vec2::new(1.0, -2.0);
+    cell.periodic = periodic;
+    let mut sc = Scene::new(caps, p, cell).unwrap();
+    for k in 0..12 {
+        let x = Vec2::new(
+            1.3 + 0.95 * (k % 4) as f64 - 10.0 * (k % 3) as f64,
+            -1.5 + 0.95 * (k / 4) as f64 + 20.0 * (k % 2) as f64,
+        );
+        sc.add_disk(&Disk {
+            v: Vec2::new(-0.0, if k % 2 == 0 { -0.0 } else { 0.01 }),
+            omega: -0.0,
+            ..Disk::at_rest(x, 0.5, 1.0)
+        })
+        .unwrap();
+    }
+    sc
+}
+
+type Refusal = (&'static str, fn(&mut Scene<'static>) -> Status);
+
+/// Each kind of refused step leaves the scene as it was, bit for bit. The
+/// first step after a change first evaluates the forces of the current
+/// state, which stays committed: then the motion of every particle (by
+/// id) is as it was, including wrapped positions and the signs of zeros;
+/// a refused step with the forces already evaluated changes no array at
+/// all, in any order.
+#[test]
+fn refused_steps_change_nothing() {
+    // A position outside the periodic cell is wrapped when it is added.
+    let sc = refusable(200, 0.2);
+    let c = *sc.cell();
+    let h_inv = dem2d::geom::inverse(&c.h).unwrap();
+    for x in sc.positions() {
+        let s = h_inv * (x - c.origin);
+        assert!(
+            (0.0..1.0).contains(&s.x) && (0.0..1.0).contains(&s.y),
+            "{x}"
+        );
+    }
+    let kinds: [Refusal; 5] = [
+        ("step too large", |sc| sc.step(1.0e3).unwrap_err()),
+        ("non-finite dt", |sc| sc.step(f64::NAN).unwrap_err()),
+        ("negative dt", |sc| sc.step(-1.0).unwrap_err()),
+        ("degenerate cell", |sc| {
+            sc.set_velocity_gradient(Mat2::new(-1.0, 0.0, 0.0, 0.0))
+                .unwrap();
+            let e = sc.step(2.0).unwrap_err();
+            sc.set_velocity_gradient(Mat2::zeros()).unwrap();
+            e
+        }),
+        ("run", |sc| sc.run(1.0e3, 5).unwrap_err().status),
+    ];
+    for (name, refuse) in kinds {
+        // First step after a change: the motion is kept by id.
+        let mut sc = refusable(200, 0.2);
+        let before = by_id(&sc);
+        let e = refuse(&mut sc);
+        assert_ne!(e, Status::Ok);
+        assert_eq!(by_id(&sc), before, "{name}: {e:?}");
+        // With the forces evaluated: every array, in its order.
+        let mut sc = refusable(200, 0.2);
+        sc.compute_forces().unwrap();
+        let before = everything(&sc);
+        let e = refuse(&mut sc);
+        assert_eq!(everything(&sc), before, "{name}: {e:?}");
+        assert_eq!(sc.steps(), 0);
+    }
+    // A step to a non-finite state (an open box and skin 0, so that no
+    // skin refuses it first).
+    for evaluated in [false, true] {
+        let mut sc = refusable_in(200, 0.0, false);
+        sc.set_motion(3, Vec2::new(1.0e300, -0.0), -0.0).unwrap();
+        if evaluated {
+            sc.compute_forces().unwrap();
+        }
+        let (before, all) = (by_id(&sc), everything(&sc));
+        assert_eq!(sc.step(1.0e10), Err(Status::NonFiniteState));
+        assert_eq!(by_id(&sc), before);
+        if evaluated {
+            assert_eq!(everything(&sc), all);
+        }
+    }
+    // A pair list beyond its capacity, at the evaluation itself.
+    let mut sc = refusable(3, 0.2);
+    let before = everything(&sc);
+    assert_eq!(sc.step(1.0e-3), Err(Status::CapacityExceeded));
+    assert_eq!(everything(&sc), before);
+}
+
+/// Positions more than 2^20 cells from the periodic cell are refused.
+#[test]
+fn positions_far_from_the_periodic_cell_are_refused() {
+    let mut sc = refusable(200, 0.2);
+    let n = sc.len();
+    for y in [1.0e12, -1.0e12, 1.1e7] {
+        assert_eq!(
+            sc.add_disk(&Disk::at_rest(Vec2::new(2.0, y), 0.5, 1.0)),
+            Err(Status::InvalidArgument),
+            "{y}"
+        );
+    }
+    assert_eq!(sc.len(), n);
+    sc.add_disk(&Disk::at_rest(Vec2::new(2.0, 1.0e6), 0.5, 1.0))
+        .unwrap();
 }

@@ -369,11 +369,14 @@ pub(super) unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'st
 /// receives its identifier (0, 1, 2, ... in insertion order; `id` may be
 /// NULL). Its mass is `m = density * pi * radius^2 * thickness` (the
 /// configuration's `thickness`: `density` is per volume) and its moment of
-/// inertia `m * radius^2 / 2`, a uniform disk's. Non-finite values:
-/// `DEM2D_STATUS_NON_FINITE_INPUT`; radius or density <= 0:
-/// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
-/// `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
-/// one scene.
+/// inertia `m * radius^2 / 2`, a uniform disk's. In a periodic cell the
+/// position is wrapped into the cell here (the scene reports the wrapped
+/// position). Non-finite values: `DEM2D_STATUS_NON_FINITE_INPUT`; radius
+/// or density <= 0: `DEM2D_STATUS_NON_POSITIVE_VALUE`; a mass or moment of
+/// inertia that underflows to 0 or overflows, or a position more than
+/// 2^20 cell lengths from a periodic cell: `DEM2D_STATUS_INVALID_ARGUMENT`;
+/// a full scene: `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not
+/// thread-safe on one scene.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -468,7 +471,13 @@ pub unsafe extern "C" fn dem2d_scene_set_motion(
 
 /// Advances the scene by `dt`; `stats` (may be NULL) receives what the step
 /// measured. On error nothing is written and the scene is as before the
-/// step (see the Rust `Scene::step`). Not thread-safe on one scene.
+/// step, bit for bit: every particle's position, velocity, angle and spin,
+/// the cell, the time and the step count (see the Rust `Scene::step`). The
+/// first step after a change (disks added, motion, cell or parameters
+/// set) first evaluates the forces of the current state, which moves
+/// nothing; that evaluation (forces, contacts, the internal particle
+/// order) stays committed when the step itself then fails. Not thread-safe
+/// on one scene.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output

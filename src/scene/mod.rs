@@ -281,6 +281,12 @@ pub struct Scene<'a> {
 }
 
 impl<'a> Scene<'a> {
+    /// How far from a periodic cell, in cell lengths (scaled coordinates),
+    /// [`Scene::add_disk`] accepts a position: `2^20`, so that the integer
+    /// image shift of the wrap is exact and the wrapped position keeps all
+    /// but 20 bits of its precision.
+    pub const MAX_CELLS_AWAY: Real = (1u32 << 20) as Real;
+
     /// Bytes a caller buffer must have for [`Scene::init_in`].
     /// `CapacityExceeded` for more particles than [`Scene::init_in`] takes
     /// (`u32::MAX / 2`) or a size that overflows `usize`.
@@ -356,6 +362,14 @@ impl<'a> Scene<'a> {
     /// Adds a disk; returns its identifier (the insertion index).
     /// Refuses non-finite values, non-positive radius or density, and a full
     /// scene ([`Status::CapacityExceeded`], scene unchanged).
+    ///
+    /// In a periodic cell the position is wrapped into the cell here (the
+    /// scene stores and reports the wrapped position), so that no later
+    /// step changes it by wrapping; a position more than
+    /// [`Scene::MAX_CELLS_AWAY`] cell lengths from the cell is refused with
+    /// [`Status::InvalidArgument`]. A radius and density whose mass or
+    /// moment of inertia (or their inverses) underflow to zero or overflow
+    /// give [`Status::InvalidArgument`].
     pub fn add_disk(&mut self, d: &Disk) -> Result<u32> {
         let vals = [d.x.x, d.x.y, d.radius, d.density, d.v.x, d.v.y, d.omega];
         if !vals.iter().all(|v| v.is_finite()) {
@@ -369,8 +383,23 @@ impl<'a> Scene<'a> {
         }
         let k = self.n;
         let mass = d.density * core::f64::consts::PI * d.radius * d.radius * self.params.thickness;
+        let inertia = 0.5 * mass * d.radius * d.radius;
+        let usable = |m: Real| m.is_finite() && m > 0.0 && (1.0 / m).is_finite();
+        if !(usable(mass) && usable(inertia)) {
+            return Err(Status::InvalidArgument);
+        }
+        let x = if self.cell.periodic {
+            let h_inv = inverse(&self.cell.h).ok_or(Status::DegenerateCell)?;
+            let s = h_inv * (d.x - self.cell.origin);
+            if !(s.x.abs() <= Self::MAX_CELLS_AWAY && s.y.abs() <= Self::MAX_CELLS_AWAY) {
+                return Err(Status::InvalidArgument);
+            }
+            self.cell.wrap(&h_inv, d.x).0
+        } else {
+            d.x
+        };
         let c = &mut self.s.cur;
-        c.x[k] = d.x;
+        c.x[k] = x;
         c.v[k] = d.v;
         c.theta[k] = 0.0;
         c.omega[k] = d.omega;
@@ -383,7 +412,7 @@ impl<'a> Scene<'a> {
         st.mass[k] = 1.0 / st.inv_mass[k];
         st.inertia[k] = 1.0 / st.inv_inertia[k];
         st.id[k] = k as u32;
-        st.x_ref[k] = d.x;
+        st.x_ref[k] = x;
         self.n += 1;
         self.r_max = self.r_max.max(d.radius);
         self.invalidate();

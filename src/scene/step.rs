@@ -74,7 +74,10 @@ impl<'a> Scene<'a> {
     /// parameters first evaluates the forces of the current state
     /// ([`Scene::compute_forces`]); that evaluation is a transaction of its
     /// own (it moves nothing, but may re-order particles) and stays
-    /// committed if the step itself then fails.
+    /// committed if the step itself then fails. It keeps every particle's
+    /// position, velocity, angle and spin bit for bit (positions are
+    /// wrapped into a periodic cell when they are added), so a refused
+    /// step changes no particle's motion.
     pub fn step(&mut self, dt: Real) -> Result<StepStats> {
         if !dt.is_finite() {
             return Err(Status::NonFiniteInput);
@@ -652,6 +655,29 @@ impl<'a> Scene<'a> {
             st.unbalanced_ratio = Real::NAN;
             st.kinetic_translational = Real::NAN;
             st.kinetic_rotational = Real::NAN;
+        }
+
+        // An evaluation (dt = 0) moves nothing: it keeps the committed
+        // motion bit for bit, where the drift's `o + (x - o)` would round
+        // and `v + 0 a` turn -0 into +0 (beyond the wrap of a rebuild).
+        if dt == 0.0 {
+            let s = &mut self.s;
+            let (src, dst) = (&s.cur, &mut s.nxt);
+            for k in 0..n {
+                let o = if rebuild {
+                    s.scratch.perm[k] as usize
+                } else {
+                    k
+                };
+                dst.x[k] = if rebuild {
+                    s.stat_nxt.x_ref[k]
+                } else {
+                    src.x[k]
+                };
+                dst.v[k] = src.v[o];
+                dst.theta[k] = src.theta[o];
+                dst.omega[k] = src.omega[o];
+            }
         }
 
         // Commit.
