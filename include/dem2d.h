@@ -252,10 +252,11 @@ typedef struct dem2d_scene_config {
   int32_t periodic;
   // Normal stiffness (force / length, > 0).
   double kn;
-  // Tangential stiffness (force / length, >= 0); with `mu = 0` the
-  // frictionless law is used and no tangential history is stored.
+  // Tangential stiffness (force / length, >= 0, finite even when unused);
+  // with `mu = 0` the frictionless law is used and no tangential
+  // history is stored.
   double kt;
-  // Friction coefficient (>= 0).
+  // Friction coefficient (>= 0, finite).
   double mu;
   // Normal damping ratio in `[0, 1)`.
   double damping_ratio;

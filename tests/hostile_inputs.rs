@@ -584,21 +584,29 @@ fn refused_steps_change_nothing() {
         assert_eq!(everything(&sc), before, "{name}: {e:?}");
         assert_eq!(sc.steps(), 0);
     }
-    // A step to a non-finite state (an open box and skin 0, so that no
-    // skin refuses it first).
-    for evaluated in [false, true] {
-        let mut sc = refusable_in(200, 0.0, false);
-        sc.set_motion(3, Vec2::new(1.0e300, -0.0), -0.0).unwrap();
-        if evaluated {
-            sc.compute_forces().unwrap();
-        }
-        let (before, all) = (by_id(&sc), everything(&sc));
-        assert_eq!(sc.step(1.0e10), Err(Status::NonFiniteState));
-        assert_eq!(by_id(&sc), before);
-        if evaluated {
-            assert_eq!(everything(&sc), all);
-        }
+    // A step to a non-finite state: a contact force beyond the largest
+    // float (the evaluation the step begins with fails).
+    let mut p = StepParams::new(ContactModel::Frictionless(dem2d::contact::Frictionless {
+        kn: 1.7e308,
+        damping_ratio: 0.0,
+    }));
+    p.skin = 1.0;
+    let mut sc = Scene::new(
+        Capacities::for_particles(4),
+        p,
+        Cell::open_box(0.0, 0.0, 100.0, 100.0),
+    )
+    .unwrap();
+    for x in [20.0, 38.0] {
+        sc.add_disk(&Disk {
+            v: Vec2::new(-0.0, -0.0),
+            ..Disk::at_rest(Vec2::new(x, 50.0), 10.0, 1.0)
+        })
+        .unwrap();
     }
+    let before = everything(&sc);
+    assert_eq!(sc.step(1.0e-3), Err(Status::NonFiniteState));
+    assert_eq!(everything(&sc), before);
     // A pair list beyond its capacity, at the evaluation itself.
     let mut sc = refusable(3, 0.2);
     let before = everything(&sc);
@@ -621,4 +629,97 @@ fn positions_far_from_the_periodic_cell_are_refused() {
     assert_eq!(sc.len(), n);
     sc.add_disk(&Disk::at_rest(Vec2::new(2.0, 1.0e6), 0.5, 1.0))
         .unwrap();
+}
+
+/// Friction and tangential stiffness are checked even when `mu = 0`
+/// chooses the frictionless law, and a disk whose mass underflows or
+/// overflows is refused.
+#[test]
+fn out_of_range_laws_and_masses_are_refused() {
+    for (mu, kt, want) in [
+        (-1.0, 1.0e6, Status::InvalidArgument),
+        (f64::NEG_INFINITY, 1.0e6, Status::NonFiniteInput),
+        (0.0, f64::NAN, Status::NonFiniteInput),
+        (0.0, f64::INFINITY, Status::NonFiniteInput),
+        (0.0, -5.0, Status::InvalidArgument),
+    ] {
+        let mut c = config(4);
+        c.mu = mu;
+        c.kt = kt;
+        let sentinel = 0x10 as *mut dem2d_scene;
+        let mut h = sentinel;
+        let mut bytes = 3usize;
+        // SAFETY: valid pointers.
+        unsafe {
+            assert_eq!(dem2d_scene_new(&c, &mut h), want, "{mu} {kt}");
+            assert_eq!(h, sentinel);
+            assert_eq!(dem2d_scene_size_bytes(&c, &mut bytes), want);
+            assert_eq!(bytes, 3);
+        }
+        let law = dem2d_contact_law {
+            kind: DEM2D_LAW_FRICTIONLESS,
+            kn: 1.0,
+            kt,
+            mu,
+            damping_ratio: 0.0,
+        };
+        let mut len = 9usize;
+        // SAFETY: valid pointers.
+        assert_eq!(
+            unsafe { dem2d_contact_law_history_len(&law, &mut len) },
+            want
+        );
+        assert_eq!(len, 9);
+    }
+    let h = two_disk_scene(0.0);
+    // SAFETY: a live handle.
+    unsafe {
+        for (r, rho) in [
+            (1.0e-170, 1.0),
+            (1.0e-100, 1.0e-120),
+            (1.0e160, 1.0),
+            (1.0, 1.0e308),
+        ] {
+            assert_eq!(
+                dem2d_scene_add_disk(h, 1.0, 1.0, r, rho, core::ptr::null_mut()),
+                Status::InvalidArgument,
+                "{r} {rho}"
+            );
+        }
+        let mut n = 0;
+        assert_eq!(dem2d_scene_len(h, &mut n), Status::Ok);
+        assert_eq!(n, 2);
+        assert_eq!(dem2d_scene_free(h), Status::Ok);
+    }
+}
+
+/// With skin 0 in an open box, a step that would move a disk further
+/// than the box is wide is refused (it returned OK with y = -5e299).
+#[test]
+fn a_huge_step_in_an_open_box_is_refused() {
+    let mut c = config(4);
+    c.periodic = 0;
+    c.cell = [10.0, 0.0, 0.0, 10.0];
+    c.gravity = [0.0, -10.0];
+    let mut h = core::ptr::null_mut();
+    // SAFETY: valid pointers; the handle is released below.
+    unsafe {
+        assert_eq!(dem2d_scene_new(&c, &mut h), Status::Ok);
+        for x in [2.0, 6.0] {
+            let s = dem2d_scene_add_disk(h, x, 5.0, 0.5, 1.0, core::ptr::null_mut());
+            assert_eq!(s, Status::Ok);
+        }
+        let mut xy = [0.0; 4];
+        for dt in [1.0e150, 10.0] {
+            let s = dem2d_scene_step(h, dt, core::ptr::null_mut());
+            assert_eq!(s, Status::StepTooLarge, "{dt}");
+        }
+        assert_eq!(dem2d_scene_get_positions(h, xy.as_mut_ptr(), 4), Status::Ok);
+        assert_eq!(xy, [2.0, 5.0, 6.0, 5.0]);
+        assert_eq!(
+            dem2d_scene_step(h, 1.0e-3, core::ptr::null_mut()),
+            Status::Ok
+        );
+        assert_eq!(dem2d_scene_free(h), Status::Ok);
+    }
 }

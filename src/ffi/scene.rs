@@ -27,10 +27,11 @@ pub struct dem2d_scene_config {
     pub periodic: i32,
     /// Normal stiffness (force / length, > 0).
     pub kn: f64,
-    /// Tangential stiffness (force / length, >= 0); with `mu = 0` the
-    /// frictionless law is used and no tangential history is stored.
+    /// Tangential stiffness (force / length, >= 0, finite even when unused);
+    /// with `mu = 0` the frictionless law is used and no tangential
+    /// history is stored.
     pub kt: f64,
-    /// Friction coefficient (>= 0).
+    /// Friction coefficient (>= 0, finite).
     pub mu: f64,
     /// Normal damping ratio in `[0, 1)`.
     pub damping_ratio: f64,
@@ -114,7 +115,15 @@ impl dem2d_scene_config {
         if self.max_pairs > 0 {
             caps.pairs = self.max_pairs;
         }
-        let model = if self.mu > 0.0 || self.mu.is_nan() {
+        // Both friction fields are checked, also when `mu = 0` leaves `kt`
+        // unused: a negative or non-finite value is a mistake either way.
+        if !(self.mu.is_finite() && self.kt.is_finite()) {
+            return Err(Status::NonFiniteInput);
+        }
+        if self.mu < 0.0 || self.kt < 0.0 {
+            return Err(Status::InvalidArgument);
+        }
+        let model = if self.mu > 0.0 {
             ContactModel::LinearCoulomb(LinearCoulomb {
                 kn: self.kn,
                 kt: self.kt,

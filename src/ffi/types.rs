@@ -93,6 +93,11 @@ impl dem2d_contact_law {
         {
             return Err(Status::NonFiniteInput);
         }
+        // Unused fields too: a negative friction or stiffness is a mistake
+        // whichever law is chosen.
+        if self.kt < 0.0 || self.mu < 0.0 {
+            return Err(Status::InvalidArgument);
+        }
         let m = match self.kind {
             DEM2D_LAW_FRICTIONLESS => ContactModel::Frictionless(Frictionless {
                 kn: self.kn,

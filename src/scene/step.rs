@@ -68,7 +68,8 @@ impl<'a> Scene<'a> {
     /// `dt`; `DegenerateCell`; `CapacityExceeded` when a pair list outgrows
     /// its capacity; `StepTooLarge` when the step would move a particle
     /// further than the skin covers (half the skin, less what a compression
-    /// of the cell takes); `OverlapTooLarge` and `NonFiniteState` for an unstable step.
+    /// of the cell takes), or with skin 0 in an open box further than the
+    /// box's longer side; `OverlapTooLarge` and `NonFiniteState` for an unstable step.
     ///
     /// The first step after a change of particles, walls, motion or
     /// parameters first evaluates the forces of the current state
@@ -222,6 +223,14 @@ impl<'a> Scene<'a> {
             let need = skin_for_step(&m, self.r_max, step_delta, step_wall);
             if need > list_skin {
                 if list_skin > 0.0 {
+                    return Err(Status::StepTooLarge);
+                }
+                // An open box has no cell for the widened list to outgrow:
+                // a step that needs a skin wider than the box itself moves
+                // disks further than the box in one step.
+                let h = &self.cell.h;
+                let side = h.column(0).norm().max(h.column(1).norm());
+                if !self.cell.periodic && !(need <= side) {
                     return Err(Status::StepTooLarge);
                 }
                 list_skin = need;
