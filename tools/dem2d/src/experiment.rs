@@ -37,8 +37,8 @@ fn err(what: &str) -> impl Fn(dem2d::Status) -> String + '_ {
     move |e| format!("{what}: {}", e.as_str())
 }
 
-/// Builds the loose sample of the scene file.
-pub fn prepare(sf: &SceneFile) -> Result<(Scene<'static>, Real), String> {
+/// The diameters of the scene file's disks and their weighted median.
+fn sizes(sf: &SceneFile) -> Result<(Vec<Real>, Real), String> {
     let p = &sf.particles;
     let n = p.count;
     let dist = SizeDistribution {
@@ -50,6 +50,60 @@ pub fn prepare(sf: &SceneFile) -> Result<(Scene<'static>, Real), String> {
         .map_err(err("particle sizes"))?;
     let mut scratch = vec![0.0; n];
     let d50 = protocol::weighted_median(&d, &mut scratch).map_err(err("D50"))?;
+    check_sizes(sf, &d)?;
+    Ok((d, d50))
+}
+
+/// Checks, with the field named, what the ranges of the scene file alone
+/// cannot: that the disks' total area is finite, that the periodic cell
+/// stays at least three neighbour bins wide even at a packing fraction of
+/// 1 (so that compaction cannot end with "periodic cell too small"), and
+/// that the contact law has a finite, non-zero critical time step for the
+/// lightest disks.
+fn check_sizes(sf: &SceneFile, d: &[Real]) -> Result<(), String> {
+    let p = &sf.particles;
+    let area: Real = d.iter().map(|x| 0.25 * core::f64::consts::PI * x * x).sum();
+    if !(area.is_finite() && area > 0.0) {
+        return Err(format!(
+            "particles.d50 = {}: the disks' total area is not finite",
+            p.d50
+        ));
+    }
+    let d_top = d.iter().fold(0.0, |a: Real, x| a.max(*x));
+    let bins = 3.0 * (d_top + sf.integration.skin * p.d50);
+    if area.sqrt() < bins {
+        let least = (p.count as Real * bins * bins / area).ceil();
+        return Err(format!(
+            "particles.count = {}: too few disks for the periodic cell, which \
+             packed densely would be narrower than three neighbour bins; at least {least} \
+             for these sizes",
+            p.count
+        ));
+    }
+    let d_low = d.iter().fold(Real::INFINITY, |a: Real, x| a.min(*x));
+    let m = p.density * 0.25 * core::f64::consts::PI * d_low * d_low;
+    let c = &sf.contact;
+    let dt = dem2d::timestep::pair_critical_step(c.kn, c.kt, c.damping_ratio, m, m);
+    if !(dt.is_finite() && dt > 0.0 && (c.kn * d_top * p.count as Real).is_finite()) {
+        return Err(format!(
+            "contact.kn = {}: with particles.density = {} and these sizes the critical \
+             time step ({dt}) or the contact forces are not finite",
+            c.kn, p.density
+        ));
+    }
+    Ok(())
+}
+
+/// Checks what [`prepare`] would refuse, before anything is written.
+pub fn preflight(sf: &SceneFile) -> Result<(), String> {
+    sizes(sf).map(|_| ())
+}
+
+/// Builds the loose sample of the scene file.
+pub fn prepare(sf: &SceneFile) -> Result<(Scene<'static>, Real), String> {
+    let p = &sf.particles;
+    let n = p.count;
+    let (d, d50) = sizes(sf)?;
     let limit = grid_fraction_limit(&d);
     let phi = if sf.compaction.initial_fraction > 0.0 {
         sf.compaction.initial_fraction

@@ -164,7 +164,11 @@ fn real_main(args: &[String]) -> Result<(), String> {
             "--quick" => quick = true,
             "--force" => force = true,
             "--quiet" => quiet = true,
-            "--out" => out = Some(it.next().ok_or("--out needs a folder")?.into()),
+            "--out" => {
+                // An option after `--out` is not a folder name.
+                let v = it.next().filter(|v| !v.starts_with("--"));
+                out = Some(v.ok_or("--out needs a folder")?.into())
+            }
             s if s.starts_with("--") => return Err(format!("unknown option {s}\n{USAGE}")),
             s => files.push(s.into()),
         }
@@ -340,6 +344,7 @@ fn run(
     stop_after: Option<u64>,
 ) -> Result<(), String> {
     let dir = PathBuf::from(&sf.output);
+    experiment::preflight(sf)?;
     prepare_output(&dir, force)?;
     let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
     output::write(&dir, "scene.toml", &sf.to_toml()).map_err(io)?;

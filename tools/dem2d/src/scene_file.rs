@@ -250,6 +250,16 @@ impl Default for Snapshots {
 /// is allocated or written instead of failing part way.
 pub const MAX_COUNT: usize = 10_000_000;
 
+/// The largest diameter a scene file may ask for, relative to D50 (the
+/// seeds': 1.40): the neighbour bins are as wide as the largest disk, so a
+/// wider spread makes every step scan most of the cell.
+pub const MAX_D_MAX: f64 = 20.0;
+
+/// The most loading increments (`final_strain / increment`) a scene file
+/// may ask for: each increment is relaxed to equilibrium, so more would
+/// not end in any useful time (the seeds' scene has 1 000).
+pub const MAX_INCREMENTS: f64 = 1.0e6;
+
 /// A field that is out of range, by its dotted name.
 fn bad(errors: &mut String, field: &str, value: impl std::fmt::Display, want: &str) {
     let _ = writeln!(errors, "  {field} = {value}: must be {want}");
@@ -308,8 +318,13 @@ impl SceneFile {
                 "in (0, 1] (relative to D50)",
             );
         }
-        if !(p.d_max >= 1.0 && p.d_max.is_finite()) {
-            bad(&mut e, "particles.d_max", p.d_max, ">= 1 (relative to D50)");
+        if !(1.0..=MAX_D_MAX).contains(&p.d_max) {
+            bad(
+                &mut e,
+                "particles.d_max",
+                p.d_max,
+                &format!("in [1, {MAX_D_MAX}] (relative to D50)"),
+            );
         }
         let c = &self.contact;
         pos(&mut e, "contact.kn", c.kn);
@@ -356,6 +371,18 @@ impl SceneFile {
             bad(&mut e, "integration.skin", i.skin, ">= 0");
         }
         let k = &self.compaction;
+        // Both targets are checked, the unused one too.
+        for (f, v) in [
+            ("compaction.pressure", k.pressure),
+            ("compaction.void_ratio", k.void_ratio),
+        ] {
+            if !v.is_finite() {
+                bad(&mut e, f, v, "finite");
+            }
+        }
+        if k.max_steps == 0 {
+            bad(&mut e, "compaction.max_steps", k.max_steps, "at least 1");
+        }
         match k.target.as_str() {
             "pressure" => pos(&mut e, "compaction.pressure", k.pressure),
             "void-ratio" => pos(&mut e, "compaction.void_ratio", k.void_ratio),
@@ -392,6 +419,15 @@ impl SceneFile {
         let l = &self.loading;
         if !(l.increment > 0.0 && l.increment < 0.01) {
             bad(&mut e, "loading.increment", l.increment, "in (0, 0.01)");
+        } else if l.final_strain / l.increment > MAX_INCREMENTS {
+            bad(
+                &mut e,
+                "loading.increment",
+                l.increment,
+                &format!(
+                    "at least loading.final_strain / {MAX_INCREMENTS} (at most {MAX_INCREMENTS} increments)"
+                ),
+            );
         }
         if l.apply_steps == 0 {
             bad(&mut e, "loading.apply_steps", l.apply_steps, "at least 1");

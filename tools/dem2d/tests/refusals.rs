@@ -47,3 +47,46 @@ fn a_count_too_large_for_memory_is_refused_by_name() {
         assert!(!e.contains("panicked"), "{n}: {e}");
     }
 }
+
+/// Values that used to pass validation and fail once the run had started
+/// (with a message naming no field, or after running without progress).
+#[test]
+fn values_that_cannot_run_are_refused_by_name() {
+    for (k, (text, field)) in [
+        ("[particles]\ncount = 16\n", "particles.count"),
+        ("[contact]\nkn = 1e308\n", "contact.kn"),
+        ("[compaction]\nmax_steps = 0\n", "compaction.max_steps"),
+        ("[particles]\nd50 = 1e308\n", "particles.d50"),
+        ("[particles]\nd_max = 1e300\n", "particles.d_max"),
+        ("[loading]\nincrement = 1e-320\n", "loading.increment"),
+        (
+            "[compaction]\ntarget = \"pressure\"\nvoid_ratio = nan\n",
+            "compaction.void_ratio",
+        ),
+        (
+            "[compaction]\ntarget = \"void-ratio\"\npressure = inf\n",
+            "compaction.pressure",
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let e = refused(&format!("value{k}"), text);
+        assert!(e.contains(field), "{text}: {e}");
+    }
+}
+
+/// `--out` takes a folder, not the next option.
+#[test]
+fn out_followed_by_an_option_is_refused() {
+    let dir = tmp("out-quiet");
+    let o = Command::new(env!("CARGO_BIN_EXE_dem2d"))
+        .current_dir(&dir)
+        .args(["run", "--quick", "--out", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--out needs a folder"));
+    assert!(!dir.join("--quiet").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
