@@ -723,3 +723,62 @@ fn a_huge_step_in_an_open_box_is_refused() {
         assert_eq!(dem2d_scene_free(h), Status::Ok);
     }
 }
+
+/// A checkpoint crafted with a recomputed checksum is refused when a
+/// particle id is out of range or repeated, or a position is NaN, and
+/// the scene is left as it was.
+#[test]
+fn crafted_checkpoints_are_refused() {
+    let mut sc = refusable(200, 0.2);
+    sc.step(1.0e-3).unwrap();
+    let n = sc.len();
+    let mut good = vec![0u8; sc.checkpoint_size()];
+    sc.write_checkpoint(&mut good).unwrap();
+    // The ids, in the order the scene holds its particles.
+    let ids: Vec<u8> = sc.ids().iter().flat_map(|i| i.to_ne_bytes()).collect();
+    let at = good
+        .windows(ids.len())
+        .position(|w| w == ids.as_slice())
+        .expect("the ids are in the checkpoint");
+    let x_at = at - 8 * 14 * n;
+    assert_eq!(&good[x_at..x_at + 8], &sc.positions()[0].x.to_ne_bytes());
+    let seal = |b: &mut Vec<u8>| {
+        let m = b.len() - 8;
+        let sum = dem2d::scene::checkpoint_checksum(&b[..m]);
+        b[m..].copy_from_slice(&sum.to_ne_bytes());
+    };
+    let crafted: [(&str, fn(&mut Vec<u8>, usize, usize)); 4] = [
+        ("id 0xffffffff", |b, at, _| {
+            b[at..at + 4].copy_from_slice(&u32::MAX.to_ne_bytes())
+        }),
+        ("repeated id", |b, at, _| {
+            let first: [u8; 4] = b[at..at + 4].try_into().unwrap();
+            b[at + 4..at + 8].copy_from_slice(&first)
+        }),
+        ("NaN position", |b, _, x| {
+            b[x..x + 8].copy_from_slice(&f64::NAN.to_ne_bytes())
+        }),
+        ("zero radius", |b, _, x| {
+            // The radii follow the 9 n reals of the motion (n = 12).
+            let r = x + 8 * 9 * 12;
+            b[r..r + 8].copy_from_slice(&0.0f64.to_ne_bytes())
+        }),
+    ];
+    assert_eq!(n, 12, "the zero-radius case assumes 12 disks");
+    for (name, edit) in crafted {
+        let mut b = good.clone();
+        edit(&mut b, at, x_at);
+        seal(&mut b);
+        let mut other = refusable(200, 0.2);
+        let before = everything(&other);
+        assert_eq!(
+            other.restore_checkpoint(&b),
+            Err(Status::InvalidArgument),
+            "{name}"
+        );
+        assert_eq!(everything(&other), before, "{name}");
+    }
+    let mut other = refusable(200, 0.2);
+    other.restore_checkpoint(&good).unwrap();
+    assert_eq!(everything(&other), everything(&sc));
+}

@@ -16,7 +16,7 @@ use super::{ContactModel, Scene, StepParams, StepStats};
 use crate::arena::Plain;
 use crate::cell::Cell;
 use crate::contact::{Frictionless, LinearCoulomb};
-use crate::geom::{Mat2, Vec2};
+use crate::geom::{Mat2, Real, Vec2};
 use crate::integrate::{Damping, Integrator};
 use crate::status::{Result, Status};
 
@@ -223,6 +223,20 @@ fn indices_below(body: &[u8], at: usize, count: usize, limits: [usize; 2]) -> bo
     })
 }
 
+/// Whether the `u32` ids in `bytes` are each below their count and
+/// distinct; `marks` (one per id) is scratch.
+fn ids_are_a_permutation(bytes: &[u8], marks: &mut [u32]) -> bool {
+    marks.fill(0);
+    for b in bytes.chunks_exact(4) {
+        let id = u32::from_ne_bytes([b[0], b[1], b[2], b[3]]) as usize;
+        match marks.get_mut(id) {
+            Some(m) if *m == 0 => *m = 1,
+            _ => return false,
+        }
+    }
+    true
+}
+
 impl<'a> Scene<'a> {
     fn write_state(&self, w: &mut Sink) {
         let c = &self.caps;
@@ -315,8 +329,10 @@ impl<'a> Scene<'a> {
     /// Replaces this scene's state with a checkpoint's. The scene must have
     /// been created with the same capacities (and a history length at least
     /// the checkpoint's). Errors, with the scene unchanged: `InvalidArgument`
-    /// for a wrong magic, a bad checksum, an inconsistent size or a pair that
-    /// names a disk or wall beyond the checkpoint's,
+    /// for a wrong magic, a bad checksum, an inconsistent size, a pair that
+    /// names a disk or wall beyond the checkpoint's, particle ids that are
+    /// not a permutation of `0..n`, a non-finite motion or reference
+    /// position, or a radius, mass or inertia that is not positive,
     /// `Unsupported` for another format version or byte order,
     /// `CapacityExceeded` for other capacities.
     pub fn restore_checkpoint(&mut self, bytes: &[u8]) -> Result<()> {
@@ -391,6 +407,31 @@ impl<'a> Scene<'a> {
             pairs_at + np * pair_bytes(hl) + nwp * wall_pair_value_bytes(hl) + nw * V2;
         if !indices_below(body, pairs_at, np, [n, n])
             || !indices_below(body, wall_pairs_at, nwp, [n, nw])
+        {
+            return Err(Status::InvalidArgument);
+        }
+        // So does every particle: its motion and reference position are
+        // finite, its radius, masses and inertias positive and finite, and
+        // the ids a permutation of 0..n (a checkpoint crafted with a
+        // recomputed checksum would otherwise make the scene index beyond
+        // its arrays or step NaNs).
+        let at = r.at;
+        let real = |off: usize| {
+            let b = &body[off..off + 8];
+            Real::from_ne_bytes(b.try_into().expect("8 bytes"))
+        };
+        // x, v, theta, omega, f, torque (9 n reals), then radius, the
+        // masses and inertias and their inverses (5 n), the ids, x_ref.
+        let (motion, statics) = (at + 8 * 9 * n, at + 8 * 14 * n);
+        let ids_at = statics;
+        let x_ref = ids_at + 4 * n;
+        let fine = (at..statics).step_by(8).all(|o| real(o).is_finite())
+            && (motion..statics).step_by(8).all(|o| real(o) > 0.0)
+            && (x_ref..x_ref + 16 * n)
+                .step_by(8)
+                .all(|o| real(o).is_finite());
+        if !fine
+            || !ids_are_a_permutation(&body[ids_at..ids_at + 4 * n], &mut self.s.scratch.bin[..n])
         {
             return Err(Status::InvalidArgument);
         }
