@@ -724,6 +724,10 @@ fn a_huge_step_in_an_open_box_is_refused() {
     }
 }
 
+/// An edit of checkpoint bytes, given the offsets of the ids and of the
+/// first position.
+type Edit = fn(&mut Vec<u8>, usize, usize);
+
 /// A checkpoint crafted with a recomputed checksum is refused when a
 /// particle id is out of range or repeated, or a position is NaN, and
 /// the scene is left as it was.
@@ -747,7 +751,7 @@ fn crafted_checkpoints_are_refused() {
         let sum = dem2d::scene::checkpoint_checksum(&b[..m]);
         b[m..].copy_from_slice(&sum.to_ne_bytes());
     };
-    let crafted: [(&str, fn(&mut Vec<u8>, usize, usize)); 4] = [
+    let crafted: [(&str, Edit); 4] = [
         ("id 0xffffffff", |b, at, _| {
             b[at..at + 4].copy_from_slice(&u32::MAX.to_ne_bytes())
         }),

@@ -314,7 +314,7 @@ fn probe_forces<L: ContactLaw>(
         sum_t += max_abs(&lt[..m]) * 2.0;
     }
     let bound = (max_abs2(f) + sum_f).max(max_abs(t) + sum_t);
-    if !(bound <= Real::MAX / 4.0) {
+    if bound.is_nan() || bound > Real::MAX / 4.0 {
         return Err(Status::NonFiniteState);
     }
     Ok(())

@@ -599,7 +599,7 @@ pub unsafe extern "C" fn dem2d_scene_critical_time_step(
             let s = handle(scene)?;
             let d = out(dt)?;
             let step = s.critical_time_step();
-            if !(step.is_finite() && step > 0.0) && !s.is_empty() {
+            if !(s.is_empty() || step.is_finite() && step > 0.0) {
                 return Err(Status::NonFiniteState);
             }
             *d = step;

@@ -230,7 +230,7 @@ impl<'a> Scene<'a> {
                 // disks further than the box in one step.
                 let h = &self.cell.h;
                 let side = h.column(0).norm().max(h.column(1).norm());
-                if !self.cell.periodic && !(need <= side) {
+                if !self.cell.periodic && (need.is_nan() || need > side) {
                     return Err(Status::StepTooLarge);
                 }
                 list_skin = need;
