@@ -3,12 +3,90 @@
 //! records so far and the summary lines, under a checksum of its own.
 
 use crate::experiment::Loading;
+use crate::scene_file::SceneFile;
 use dem2d::geom::{Mat2, Real};
 use dem2d::protocol::{Biaxial, BiaxialRun, CompactionReport, IncrementRecord};
 use dem2d::scene::{checkpoint_checksum as fnv1a, Scene};
 
 const MAGIC: &[u8; 8] = b"DEM2DRUN";
-const VERSION: u32 = 1;
+/// 2: the scene file and the code version the run was made with.
+const VERSION: u32 = 2;
+
+/// The code that wrote a checkpoint: a resumed run must be the same code
+/// for its results to be those of one uninterrupted run.
+pub(crate) fn code_version() -> String {
+    let (a, b, c) = dem2d::VERSION;
+    format!(
+        "dem2d {a}.{b}.{c} (dem2d-cli {})",
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+/// The scene file as a checkpoint records it: its TOML without the output
+/// folder (which may move).
+fn identity(sf: &SceneFile) -> String {
+    let mut sf = sf.clone();
+    sf.output = String::new();
+    sf.to_toml()
+}
+
+/// The first field (dotted) whose values differ between two TOML
+/// documents, with both values; `None` when they agree.
+pub(crate) fn first_difference(a: &str, b: &str) -> Option<(String, String, String)> {
+    fn walk(
+        path: &str,
+        a: Option<&toml::Value>,
+        b: Option<&toml::Value>,
+    ) -> Option<(String, String, String)> {
+        let show = |v: Option<&toml::Value>| v.map_or("(absent)".to_string(), |v| v.to_string());
+        match (a, b) {
+            (Some(toml::Value::Table(x)), Some(toml::Value::Table(y))) => {
+                let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+                keys.sort();
+                keys.dedup();
+                keys.into_iter().find_map(|k| {
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    walk(&p, x.get(k), y.get(k))
+                })
+            }
+            (x, y) if x == y => None,
+            (x, y) => Some((path.to_string(), show(x), show(y))),
+        }
+    }
+    let (a, b) = (
+        a.parse::<toml::Table>().ok()?,
+        b.parse::<toml::Table>().ok()?,
+    );
+    walk(
+        "",
+        Some(&toml::Value::Table(a)),
+        Some(&toml::Value::Table(b)),
+    )
+}
+
+/// Refuses a checkpoint written by other code or for another scene file,
+/// naming what differs.
+pub(crate) fn check_origin(code: &str, scene: &str, current_scene: &str) -> Result<(), String> {
+    let here = code_version();
+    if code != here {
+        return Err(format!(
+            "checkpoint: written by {code}, this is {here}; start the run afresh"
+        ));
+    }
+    if scene != current_scene {
+        return Err(match first_difference(scene, current_scene) {
+            Some((field, was, now)) => format!(
+                "checkpoint: made for another scene: {field} = {was} in the checkpoint, {now} in scene.toml"
+            ),
+            None => "checkpoint: made for another scene file".into(),
+        });
+    }
+    Ok(())
+}
 
 pub(crate) struct W(pub(crate) Vec<u8>);
 
@@ -119,13 +197,15 @@ impl R<'_> {
     }
 }
 
-/// The checkpoint of a run part-way through its loading.
-pub fn encode(l: &Loading) -> Result<Vec<u8>, String> {
+/// The checkpoint of a run of `sf` part-way through its loading.
+pub fn encode(sf: &SceneFile, l: &Loading) -> Result<Vec<u8>, String> {
     let mut scene = vec![0u8; l.scene.checkpoint_size()];
     l.scene
         .write_checkpoint(&mut scene)
         .map_err(|e| format!("checkpoint: {}", e.as_str()))?;
     let mut w = begin(MAGIC, VERSION);
+    w.bytes(code_version().as_bytes());
+    w.bytes(identity(sf).as_bytes());
     w.bytes(&scene);
     w.m(&l.run.h0);
     w.f(l.run.sigma11);
@@ -162,14 +242,21 @@ pub fn encode(l: &Loading) -> Result<Vec<u8>, String> {
     Ok(seal(w))
 }
 
-/// Reads a checkpoint into `scene` (a fresh scene of the same scene file)
-/// and the loading's progress.
+/// Reads a checkpoint of a run of `sf` into `scene` (a fresh scene of
+/// `sf`) and the loading's progress. A checkpoint of other code or of
+/// another scene file is refused with the differing field named, and the
+/// progress it claims is checked against the loading program.
 pub fn decode(
+    sf: &SceneFile,
     bytes: &[u8],
     mut scene: Scene<'static>,
     program: Biaxial,
 ) -> Result<Loading, String> {
     let mut r = open(bytes, MAGIC, VERSION, "dem2d run")?;
+    let text = |b: &[u8]| String::from_utf8(b.to_vec()).map_err(|_| "checkpoint: bad text");
+    let code = text(r.bytes()?)?;
+    let made_for = text(r.bytes()?)?;
+    check_origin(&code, &made_for, &identity(sf))?;
     scene.restore_checkpoint(r.bytes()?).map_err(|e| {
         format!(
             "checkpoint: the scene does not match the scene file ({})",
@@ -209,6 +296,24 @@ pub fn decode(
     for _ in 0..n {
         snapshot_lines
             .push(String::from_utf8(r.bytes()?.to_vec()).map_err(|_| "checkpoint: bad text")?);
+    }
+    let total = (sf.loading.final_strain / sf.loading.increment).round() as u64;
+    if run.done > total || series.len() as u64 != run.done + 1 || steps < run.done {
+        return Err(format!(
+            "checkpoint: {} increments done, {} recorded, {steps} steps: not a run of {total} increments",
+            run.done,
+            series.len()
+        ));
+    }
+    let positive = [dt, dt_critical, d50]
+        .iter()
+        .all(|v| v.is_finite() && *v > 0.0);
+    let finite = [run.sigma11, run.p0]
+        .iter()
+        .chain(run.h0.iter())
+        .all(|v| v.is_finite());
+    if !(positive && finite) {
+        return Err("checkpoint: a time step, size, stress or cell is not finite".into());
     }
     Ok(Loading {
         scene,

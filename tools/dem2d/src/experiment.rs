@@ -468,7 +468,7 @@ pub fn load(
         let stop = ctl.stop_after == Some(k);
         let none_open = open.iter().all(Option::is_none);
         if none_open && ((ctl.checkpoint_every > 0 && since >= ctl.checkpoint_every) || stop) {
-            (ctl.on_checkpoint)(&crate::checkpoint::encode(&l)?)?;
+            (ctl.on_checkpoint)(&crate::checkpoint::encode(sf, &l)?)?;
             since = 0;
         }
         if stop {
@@ -495,5 +495,5 @@ pub fn resume(sf: &SceneFile, bytes: &[u8]) -> Result<Loading, String> {
     let servo = lateral_servo(sf);
     let eq = equilibrium(sf);
     let program = biaxial_program(sf, servo, eq);
-    crate::checkpoint::decode(bytes, scene, program)
+    crate::checkpoint::decode(sf, bytes, scene, program)
 }

@@ -513,7 +513,7 @@ pub fn shear(
         let stop = ctl.stop_after == Some(rec.index);
         if (ctl.checkpoint_every > 0 && since >= ctl.checkpoint_every) || stop {
             l.meta.seconds[2] += t2.elapsed().as_secs_f64();
-            (ctl.on_checkpoint)(&crate::walled_checkpoint::encode(&l)?)?;
+            (ctl.on_checkpoint)(&crate::walled_checkpoint::encode(wf, &l)?)?;
             l.meta.seconds[2] -= t2.elapsed().as_secs_f64();
             since = 0;
         }

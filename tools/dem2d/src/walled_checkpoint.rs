@@ -15,7 +15,16 @@ use dem2d::protocol::walled::{
 use dem2d::scene::Capacities;
 
 const MAGIC: &[u8; 8] = b"DEM2DWLD";
-const VERSION: u32 = 1;
+/// 2: the scene file and the code version the run was made with.
+const VERSION: u32 = 2;
+
+/// The scene file as a checkpoint records it: its TOML without the output
+/// folder (which may move).
+fn identity(wf: &WalledFile) -> String {
+    let mut wf = wf.clone();
+    wf.output = String::new();
+    wf.to_toml()
+}
 
 fn v2(w: &mut W, v: Vec2) {
     w.f(v.x);
@@ -142,13 +151,15 @@ fn read_record(r: &mut R) -> Result<ShearRecord, String> {
     })
 }
 
-/// The checkpoint of a walled run part-way through its shearing.
-pub fn encode(l: &WalledLoading) -> Result<Vec<u8>, String> {
+/// The checkpoint of a walled run of `wf` part-way through its shearing.
+pub fn encode(wf: &WalledFile, l: &WalledLoading) -> Result<Vec<u8>, String> {
     let mut scene = vec![0u8; l.scene.checkpoint_size()];
     l.scene
         .write_checkpoint(&mut scene)
         .map_err(|e| format!("checkpoint: {}", e.as_str()))?;
     let mut w = crate::checkpoint::begin(MAGIC, VERSION);
+    w.bytes(crate::checkpoint::code_version().as_bytes());
+    w.bytes(identity(wf).as_bytes());
     let c = &l.caps;
     for v in [c.particles, c.pairs, c.walls, c.wall_pairs, c.bins] {
         w.u64(v as u64);
@@ -224,9 +235,14 @@ fn count(r: &mut R, bytes_each: usize) -> Result<usize, String> {
     Ok(n)
 }
 
-/// Reads a walled checkpoint of the run of `wf`.
+/// Reads a walled checkpoint of the run of `wf`; one of other code or of
+/// another scene file is refused with the differing field named.
 pub fn decode(wf: &WalledFile, bytes: &[u8]) -> Result<WalledLoading, String> {
     let mut r = crate::checkpoint::open(bytes, MAGIC, VERSION, "dem2d walled-run")?;
+    let text = |b: &[u8]| String::from_utf8(b.to_vec()).map_err(|_| "checkpoint: bad text");
+    let code = text(r.bytes()?)?;
+    let made_for = text(r.bytes()?)?;
+    crate::checkpoint::check_origin(&code, &made_for, &identity(wf))?;
     let mut c = [0usize; 5];
     for v in &mut c {
         *v = r.u64()? as usize;

@@ -90,3 +90,66 @@ fn out_followed_by_an_option_is_refused() {
     assert!(!dir.join("--quiet").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+const TINY: &str = r#"
+seed = 3
+[particles]
+count = 120
+[loading]
+increment = 2e-5
+final_strain = 2e-4
+[snapshots]
+strains = [2e-5]
+interval = 4e-5
+"#;
+
+/// A checkpoint resumed with a scene file that differs from the one it was
+/// made with (another seed, stiffness, friction, increment, size spread or
+/// integrator) is refused with the field named.
+#[test]
+fn a_checkpoint_of_another_scene_is_refused_by_field() {
+    let dir = tmp("foreign");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(&scene, TINY).unwrap();
+    let part = dir.join("part");
+    let dem2d = || Command::new(env!("CARGO_BIN_EXE_dem2d"));
+    let o = dem2d()
+        .args(["run", scene.to_str().unwrap(), "--quiet", "--out"])
+        .arg(&part)
+        .args(["--stop-after", "3"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let own = std::fs::read_to_string(part.join("scene.toml")).unwrap();
+    for (from, to, field) in [
+        ("seed = 3", "seed = 4", "seed"),
+        ("kn = 100000.0", "kn = 110000.0", "contact.kn"),
+        ("mu = 0.5", "mu = 0.6", "contact.mu"),
+        (
+            "increment = 0.00002",
+            "increment = 0.00001",
+            "loading.increment",
+        ),
+        ("d_max = 1.4", "d_max = 1.3", "particles.d_max"),
+        (
+            "integrator = \"velocity-verlet\"",
+            "integrator = \"symplectic-euler\"",
+            "integration.integrator",
+        ),
+    ] {
+        assert!(own.contains(from), "{from} not in\n{own}");
+        std::fs::write(part.join("scene.toml"), own.replacen(from, to, 1)).unwrap();
+        let o = dem2d()
+            .args(["run", "--quiet", "--resume"])
+            .arg(&part)
+            .output()
+            .unwrap();
+        let msg = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{field}: resumed");
+        assert!(
+            msg.contains("another scene") && msg.contains(&format!("{field} = ")),
+            "{field}: {msg}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
