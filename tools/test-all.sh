@@ -8,3 +8,7 @@ cargo build --no-default-features
 cargo test --workspace
 # The C examples again, under AddressSanitizer and UBSan.
 DEM2D_SANITIZE=1 cargo test --test c_examples
+# A short randomized campaign over the C entry points, under the same
+# sanitizers (fixed seeds; DEM2D_FUZZ_SEEDS and DEM2D_FUZZ_ROUNDS make it
+# longer).
+DEM2D_SANITIZE=1 cargo test --test c_fuzz
