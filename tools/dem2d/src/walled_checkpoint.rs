@@ -338,6 +338,15 @@ pub fn decode(wf: &WalledFile, bytes: &[u8]) -> Result<WalledLoading, String> {
     if series.is_empty() || series.last().map(|s| s.index) != Some(done) {
         return Err("checkpoint: its records do not end at its increment".into());
     }
+    // The shearing's own cap on increments (see `walled::shear`).
+    let h = &wf.shearing;
+    let cap = (4.0 * h.final_strain / h.increment).ceil() as u64;
+    if done > cap || series.len() as u64 > done + 1 {
+        return Err(format!(
+            "checkpoint: {done} increments done, {} recorded: not a shearing of at most {cap}",
+            series.len()
+        ));
+    }
     Ok(WalledLoading {
         scene,
         caps,
