@@ -151,5 +151,34 @@ fn a_checkpoint_of_another_scene_is_refused_by_field() {
             "{field}: {msg}"
         );
     }
+    // A checkpoint crafted (with its checksum recomputed) to claim 2^62
+    // increments done is refused instead of finishing at once.
+    std::fs::write(part.join("scene.toml"), &own).unwrap();
+    let ck = part.join("checkpoint.bin");
+    let mut b = std::fs::read(&ck).unwrap();
+    let len_at =
+        |b: &[u8], at: usize| u64::from_le_bytes(b[at..at + 8].try_into().unwrap()) as usize;
+    // Magic and version, then the code, the scene file and the scene's
+    // checkpoint (each a length and bytes), the cell h0 (4 reals), sigma11
+    // and p0: then the increments done.
+    let mut at = 12;
+    for _ in 0..3 {
+        at += 8 + len_at(&b, at);
+    }
+    at += 8 * 6;
+    assert_eq!(len_at(&b, at), 3, "the stop after increment 3");
+    b[at..at + 8].copy_from_slice(&(1u64 << 62).to_le_bytes());
+    let m = b.len() - 8;
+    let sum = dem2d::scene::checkpoint_checksum(&b[..m]);
+    b[m..].copy_from_slice(&sum.to_le_bytes());
+    std::fs::write(&ck, &b).unwrap();
+    let o = dem2d()
+        .args(["run", "--quiet", "--resume"])
+        .arg(&part)
+        .output()
+        .unwrap();
+    let msg = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(msg.contains("increments done"), "{msg}");
     let _ = std::fs::remove_dir_all(&dir);
 }
