@@ -786,3 +786,27 @@ fn crafted_checkpoints_are_refused() {
     other.restore_checkpoint(&good).unwrap();
     assert_eq!(everything(&other), everything(&sc));
 }
+
+/// A step whose statistics would overflow (a spin of 1e300 gives an
+/// infinite rotational energy) is refused instead of reporting OK with an
+/// infinite energy, and changes nothing.
+#[test]
+fn a_step_with_infinite_statistics_is_refused() {
+    let h = two_disk_scene(0.0);
+    // SAFETY: a live handle.
+    unsafe {
+        assert_eq!(dem2d_scene_set_motion(h, 0, 0.0, 0.0, 1.0e300), Status::Ok);
+        let mut st = dem2d_step_stats {
+            contacts: 77,
+            ..Default::default()
+        };
+        let mut w = [0.0; 2];
+        assert_eq!(dem2d_scene_step(h, 1.0e-3, &mut st), Status::NonFiniteState);
+        assert_eq!(st.contacts, 77);
+        assert_eq!(dem2d_scene_get_spins(h, w.as_mut_ptr(), 2), Status::Ok);
+        assert_eq!(w, [1.0e300, 0.0]);
+        assert_eq!(dem2d_scene_set_motion(h, 0, 0.0, 0.0, 1.0), Status::Ok);
+        assert_eq!(dem2d_scene_step(h, 1.0e-3, &mut st), Status::Ok);
+        assert_eq!(dem2d_scene_free(h), Status::Ok);
+    }
+}

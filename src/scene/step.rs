@@ -69,7 +69,10 @@ impl<'a> Scene<'a> {
     /// its capacity; `StepTooLarge` when the step would move a particle
     /// further than the skin covers (half the skin, less what a compression
     /// of the cell takes), or with skin 0 in an open box further than the
-    /// box's longer side; `OverlapTooLarge` and `NonFiniteState` for an unstable step.
+    /// box's longer side; `OverlapTooLarge` and `NonFiniteState` for an
+    /// unstable step, and `NonFiniteState` also for a step whose energies
+    /// or mean forces, or the square of a velocity or acceleration,
+    /// overflow.
     ///
     /// The first step after a change of particles, walls, motion or
     /// parameters first evaluates the forces of the current state
@@ -664,6 +667,20 @@ impl<'a> Scene<'a> {
             st.unbalanced_ratio = Real::NAN;
             st.kinetic_translational = Real::NAN;
             st.kinetic_rotational = Real::NAN;
+        }
+
+        // A step (not an evaluation, which moves nothing) whose velocity
+        // or acceleration squared overflows, or (when they are computed)
+        // whose energies or mean forces exceed the largest float, would be
+        // reported as a good step that no later step can follow.
+        let measured = st.kinetic_translational
+            + st.kinetic_rotational
+            + st.mean_contact_force
+            + st.mean_unbalanced_force;
+        if dt > 0.0
+            && (!(v_max.is_finite() && a_max.is_finite()) || (stats && !measured.is_finite()))
+        {
+            return Err(Status::NonFiniteState);
         }
 
         // An evaluation (dt = 0) moves nothing: it keeps the committed
