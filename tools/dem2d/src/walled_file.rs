@@ -379,6 +379,18 @@ impl WalledFile {
                 "at least 50 mean diameters squared",
             );
         }
+        // The deposit buries the polygon in a box a few times its area:
+        // bounded like a biaxial scene's count, before anything is
+        // allocated (1e6 m^2 asked for 257 TB and aborted).
+        let most = crate::scene_file::MAX_COUNT as f64 / 4.0;
+        if s.area.is_finite() && mean_d > 0.0 && s.area > most * mean_d * mean_d {
+            bad(
+                &mut e,
+                "specimen.area",
+                s.area,
+                &format!("at most {most:.0} mean diameters squared"),
+            );
+        }
         let d = &self.deposition;
         pos(&mut e, "deposition.gravity", d.gravity);
         if !(0.0..1.0).contains(&d.local_damping) {

@@ -48,6 +48,13 @@ fn a_count_too_large_for_memory_is_refused_by_name() {
     }
 }
 
+#[test]
+fn a_walled_specimen_too_large_for_memory_is_refused_by_name() {
+    let e = refused("walled-area", "kind = \"walled\"\n[specimen]\narea = 1e6\n");
+    assert!(e.contains("specimen.area"), "{e}");
+    assert!(!e.contains("memory allocation"), "{e}");
+}
+
 /// Values that used to pass validation and fail once the run had started
 /// (with a message naming no field, or after running without progress).
 #[test]
