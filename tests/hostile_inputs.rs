@@ -810,3 +810,35 @@ fn a_step_with_infinite_statistics_is_refused() {
         assert_eq!(dem2d_scene_free(h), Status::Ok);
     }
 }
+
+/// A wrap can round onto the far edge of the cell, where the next wrap
+/// moves the position again: positions are wrapped when added until they
+/// stay, so that the first force evaluation moves none of them.
+#[test]
+fn positions_added_near_cell_edges_stay_where_they_were_added() {
+    let mut moved = 0;
+    for h in [6.78064926639201, 5.4965346747044492, 3.0, 0.1 * 3.0, 7.3] {
+        let model = ContactModel::Frictionless(dem2d::contact::Frictionless {
+            kn: 1.0,
+            damping_ratio: 0.0,
+        });
+        let mut p = StepParams::new(model);
+        p.skin = 0.01 * h;
+        let mut sc =
+            Scene::new(Capacities::for_particles(64), p, Cell::periodic_rect(h, h)).unwrap();
+        let mut y = 2.0 * h;
+        for k in 0..64 {
+            // Alternately just below and just above multiples of the cell.
+            let t = if k % 2 == 0 { -1.0 } else { 1.0 };
+            let yk = y + t * (k / 2) as f64 * f64::EPSILON * h;
+            let x = (k as f64 + 0.5) * h / 64.0;
+            sc.add_disk(&Disk::at_rest(Vec2::new(x, yk), 1.0e-3 * h, 1.0))
+                .unwrap();
+            y = if k % 8 == 7 { y + h } else { y };
+        }
+        let before = by_id(&sc);
+        sc.compute_forces().unwrap();
+        moved += (by_id(&sc) != before) as usize;
+    }
+    assert_eq!(moved, 0);
+}

@@ -394,7 +394,21 @@ impl<'a> Scene<'a> {
             if !(s.x.abs() <= Self::MAX_CELLS_AWAY && s.y.abs() <= Self::MAX_CELLS_AWAY) {
                 return Err(Status::InvalidArgument);
             }
-            self.cell.wrap(&h_inv, d.x).0
+            // Wrapped until the wrap leaves it in place: a shift can round
+            // onto the far edge of the cell, which the next wrap (the
+            // first rebuild's) would move again.
+            let mut x = self.cell.wrap(&h_inv, d.x).0;
+            for _ in 0..4 {
+                let (y, m) = self.cell.wrap(&h_inv, x);
+                if m == [0, 0] {
+                    break;
+                }
+                x = y;
+            }
+            if self.cell.wrap(&h_inv, x).1 != [0, 0] {
+                return Err(Status::InvalidArgument);
+            }
+            x
         } else {
             d.x
         };
