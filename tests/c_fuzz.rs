@@ -77,7 +77,7 @@ fn the_c_entry_points_keep_their_promises_under_random_calls() {
             .and_then(|v| v.parse().ok())
             .unwrap_or(d)
     };
-    let (seeds, rounds) = (env("DEM2D_FUZZ_SEEDS", 3), env("DEM2D_FUZZ_ROUNDS", 4000));
+    let (seeds, rounds) = (env("DEM2D_FUZZ_SEEDS", 6), env("DEM2D_FUZZ_ROUNDS", 20000));
     for seed in 1..=seeds {
         let o = Command::new(&exe)
             .args([seed.to_string(), rounds.to_string()])
