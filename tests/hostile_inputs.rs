@@ -842,3 +842,69 @@ fn positions_added_near_cell_edges_stay_where_they_were_added() {
     }
     assert_eq!(moved, 0);
 }
+
+/// Random damage to a scene checkpoint whose checksum is then recomputed
+/// (what a crafted file looks like to the reader): restoring never
+/// panics, a refusal leaves the scene as it was, and a restored scene
+/// steps (or refuses its steps) without panicking.
+#[test]
+fn restoring_mutated_checkpoints_never_panics() {
+    let mut sc = refusable(200, 0.2);
+    sc.step(1.0e-3).unwrap();
+    let mut good = vec![0u8; sc.checkpoint_size()];
+    sc.write_checkpoint(&mut good).unwrap();
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let (mut restored, mut refused) = (0, 0);
+    for _ in 0..3000 {
+        let mut b = good.clone();
+        let m = b.len() - 8;
+        for _ in 0..1 + next() % 4 {
+            let at = (next() % m as u64) as usize;
+            b[at] = match next() % 4 {
+                0 => b[at] ^ (1 << (next() % 8)),
+                1 => 0xff,
+                2 => 0,
+                _ => next() as u8,
+            };
+        }
+        let sum = dem2d::scene::checkpoint_checksum(&b[..m]);
+        b[m..].copy_from_slice(&sum.to_ne_bytes());
+        let outcome = std::panic::catch_unwind(|| {
+            let mut other = refusable(200, 0.2);
+            let before = everything(&other);
+            match other.restore_checkpoint(&b) {
+                Err(_) => {
+                    assert_eq!(
+                        everything(&other),
+                        before,
+                        "a refused restore changed the scene"
+                    );
+                    false
+                }
+                Ok(()) => {
+                    for _ in 0..3 {
+                        let _ = other.step(1.0e-3);
+                    }
+                    let _ = (
+                        other.stress(true),
+                        other.critical_time_step(),
+                        by_id(&other),
+                    );
+                    true
+                }
+            }
+        });
+        match outcome {
+            Ok(true) => restored += 1,
+            Ok(false) => refused += 1,
+            Err(_) => panic!("a mutated checkpoint panicked"),
+        }
+    }
+    assert!(restored > 0 && refused > 0, "{restored} {refused}");
+}
