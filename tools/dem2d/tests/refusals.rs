@@ -189,3 +189,72 @@ fn a_checkpoint_of_another_scene_is_refused_by_field() {
     assert!(msg.contains("increments done"), "{msg}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Scene files with fields set to edge values (zeros, signs, the largest
+/// and smallest floats, NaN, infinities, huge counts, wrong types) are
+/// read, validated and checked up to the point where the run would start
+/// (an existing output folder stops it there): never a panic or an abort.
+#[test]
+fn mutated_scene_files_never_panic() {
+    let dir = tmp("mutated");
+    let out = dir.join("full");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("x"), "x").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_dem2d"))
+        .arg("scene")
+        .output()
+        .unwrap();
+    let base = String::from_utf8(o.stdout).unwrap();
+    let keys: Vec<(usize, String)> = base
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.contains(" = ") && !l.starts_with("output"))
+        .map(|(k, l)| (k, l.split(" = ").next().unwrap().to_string()))
+        .collect();
+    let values = [
+        "0",
+        "-1",
+        "1",
+        "16",
+        "4000000000",
+        "9223372036854775807",
+        "0.5",
+        "-0.0",
+        "1e308",
+        "-1e308",
+        "1e-320",
+        "nan",
+        "inf",
+        "-inf",
+        "\"x\"",
+        "[]",
+    ];
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state as usize
+    };
+    for case in 0..300 {
+        let mut lines: Vec<String> = base.lines().map(String::from).collect();
+        for _ in 0..1 + next() % 3 {
+            let (at, key) = &keys[next() % keys.len()];
+            lines[*at] = format!("{key} = {}", values[next() % values.len()]);
+        }
+        let text = lines.join("\n");
+        let f = dir.join("m.toml");
+        std::fs::write(&f, &text).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_dem2d"))
+            .args(["run", f.to_str().unwrap(), "--quiet", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let msg = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            o.status.code().is_some() && !msg.contains("panicked"),
+            "case {case}:\n{text}\n{msg}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
