@@ -817,7 +817,7 @@ fn a_step_with_infinite_statistics_is_refused() {
 #[test]
 fn positions_added_near_cell_edges_stay_where_they_were_added() {
     let mut moved = 0;
-    for h in [6.78064926639201, 5.4965346747044492, 3.0, 0.1 * 3.0, 7.3] {
+    for h in [6.78064926639201, 5.496534674704449, 3.0, 0.1 * 3.0, 7.3] {
         let model = ContactModel::Frictionless(dem2d::contact::Frictionless {
             kn: 1.0,
             damping_ratio: 0.0,
