@@ -1330,7 +1330,8 @@ dem2d_status dem2d_scene_get_wall_contacts(struct dem2d_scene *scene,
 //
 // Errors (nothing written): a non-finite origin or area
 // `DEM2D_STATUS_NON_FINITE_INPUT`; an area <= 0
-// `DEM2D_STATUS_NON_POSITIVE_VALUE`.
+// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a stress that is not finite (an area
+// so small that it overflows) `DEM2D_STATUS_NON_FINITE_STATE`.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -1358,7 +1359,8 @@ dem2d_status dem2d_scene_wall_stress(struct dem2d_scene *scene,
 //
 // Errors (nothing written): a non-finite area
 // `DEM2D_STATUS_NON_FINITE_INPUT`; an area <= 0
-// `DEM2D_STATUS_NON_POSITIVE_VALUE`.
+// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a stress that is not finite (an area
+// so small that it overflows) `DEM2D_STATUS_NON_FINITE_STATE`.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output

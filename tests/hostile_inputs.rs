@@ -908,3 +908,36 @@ fn restoring_mutated_checkpoints_never_panics() {
     }
     assert!(restored > 0 && refused > 0, "{restored} {refused}");
 }
+
+/// The stress over a given area refuses an area so small that the stress
+/// overflows, and writes nothing.
+#[test]
+fn stress_in_a_tiny_area_is_refused() {
+    let mut c = config(4);
+    c.cell = [10.0, 0.0, 0.0, 10.0];
+    let mut h = core::ptr::null_mut();
+    // SAFETY: valid pointers; the handle is released below.
+    unsafe {
+        assert_eq!(dem2d_scene_new(&c, &mut h), Status::Ok);
+        for x in [2.0, 2.9] {
+            let s = dem2d_scene_add_disk(h, x, 2.0, 0.5, 1.0, core::ptr::null_mut());
+            assert_eq!(s, Status::Ok);
+        }
+        assert_eq!(
+            dem2d_scene_step(h, 1.0e-5, core::ptr::null_mut()),
+            Status::Ok
+        );
+        let mut sigma = [3.0; 4];
+        assert_eq!(
+            dem2d_scene_stress_in_area(h, 5.0e-324, sigma.as_mut_ptr()),
+            Status::NonFiniteState
+        );
+        assert_eq!(sigma, [3.0; 4]);
+        assert_eq!(
+            dem2d_scene_stress_in_area(h, 1.0, sigma.as_mut_ptr()),
+            Status::Ok
+        );
+        assert!(sigma.iter().all(|v| v.is_finite()) && sigma[0] != 0.0);
+        assert_eq!(dem2d_scene_free(h), Status::Ok);
+    }
+}

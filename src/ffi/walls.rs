@@ -424,7 +424,8 @@ fn area_of(area: f64) -> Result<f64> {
 ///
 /// Errors (nothing written): a non-finite origin or area
 /// `DEM2D_STATUS_NON_FINITE_INPUT`; an area <= 0
-/// `DEM2D_STATUS_NON_POSITIVE_VALUE`.
+/// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a stress that is not finite (an area
+/// so small that it overflows) `DEM2D_STATUS_NON_FINITE_STATE`.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -453,7 +454,11 @@ pub unsafe extern "C" fn dem2d_scene_wall_stress(
             return Err(Status::NonFiniteInput);
         }
         let m = s.wall_stress(Vec2::new(origin_x, origin_y), area_of(area)?);
-        dst.copy_from_slice(&rows(&m));
+        let m = rows(&m);
+        if !m.iter().all(|v| v.is_finite()) {
+            return Err(Status::NonFiniteState);
+        }
+        dst.copy_from_slice(&m);
         Ok(())
     })
 }
@@ -467,7 +472,8 @@ pub unsafe extern "C" fn dem2d_scene_wall_stress(
 ///
 /// Errors (nothing written): a non-finite area
 /// `DEM2D_STATUS_NON_FINITE_INPUT`; an area <= 0
-/// `DEM2D_STATUS_NON_POSITIVE_VALUE`.
+/// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a stress that is not finite (an area
+/// so small that it overflows) `DEM2D_STATUS_NON_FINITE_STATE`.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -491,7 +497,11 @@ pub unsafe extern "C" fn dem2d_scene_stress_in_area(
         let s = unsafe { handle(scene)? };
         let dst = unsafe { slice_mut(sigma, 4)? };
         let m = s.stress_in_area(area_of(area)?);
-        dst.copy_from_slice(&rows(&m));
+        let m = rows(&m);
+        if !m.iter().all(|v| v.is_finite()) {
+            return Err(Status::NonFiniteState);
+        }
+        dst.copy_from_slice(&m);
         Ok(())
     })
 }
