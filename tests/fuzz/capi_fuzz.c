@@ -316,6 +316,16 @@ static int fuzz_scene(void) {
         } else if (!all_finite(sigma, 4)) {
             return violation("OK with a non-finite stress", s);
         }
+        for (int k = 0; k < 4; k++) sigma[k] = 9.0;
+        where = "dem2d_scene_stress_in_area";
+        s = dem2d_scene_stress_in_area(h, value(1.0, 40.0, 4), sigma);
+        count(s);
+        if (s != DEM2D_STATUS_OK) {
+            for (int k = 0; k < 4; k++)
+                if (sigma[k] != 9.0) return violation("sigma written on an error", s);
+        } else if (!all_finite(sigma, 4)) {
+            return violation("OK with a non-finite stress", s);
+        }
         dt = 77.0;
         where = "dem2d_scene_critical_time_step";
         s = dem2d_scene_critical_time_step(h, &dt);
