@@ -229,6 +229,61 @@ static int fuzz_stress_and_step(void) {
     return 0;
 }
 
+static int fuzz_integrate(void) {
+    double x[2 * N_MAX] = {0}, v[2 * N_MAX] = {0}, th[N_MAX] = {0}, w[N_MAX] = {0};
+    double f[2 * N_MAX] = {0}, t[N_MAX] = {0}, im[N_MAX] = {0}, ii[N_MAX] = {0};
+    double keep[6][2 * N_MAX];
+    unsigned rare = 2 + (unsigned)below(40);
+    size_t n = 1 + below(N_MAX);
+    dem2d_integrate_params p;
+    dem2d_status s;
+    p.integrator = (int32_t)below(4);
+    p.dt = value(1e-4, 1e-2, rare);
+    p.gravity[0] = value(-1.0, 1.0, rare);
+    p.gravity[1] = value(-10.0, 0.0, rare);
+    fill(p.l, 4, -0.1, 0.1, rare);
+    fill(p.origin, 2, -1.0, 1.0, rare);
+    p.local_damping = value(0.0, 0.9, rare);
+    p.viscous_damping = value(0.0, 1.0, rare);
+    fill(x, 2 * n, -5.0, 5.0, rare);
+    fill(v, 2 * n, -1.0, 1.0, rare);
+    fill(th, n, -3.0, 3.0, rare);
+    fill(w, n, -1.0, 1.0, rare);
+    fill(f, 2 * n, -10.0, 10.0, rare);
+    fill(t, n, -10.0, 10.0, rare);
+    fill(im, n, 0.5, 2.0, rare);
+    fill(ii, n, 0.5, 2.0, rare);
+    memcpy(keep[0], x, sizeof x);
+    memcpy(keep[1], v, sizeof v);
+    memcpy(keep[2], th, sizeof th);
+    memcpy(keep[3], w, sizeof w);
+    memcpy(keep[4], f, sizeof f);
+    memcpy(keep[5], t, sizeof t);
+    int drift = (int)below(2);
+    if (drift) {
+        where = "dem2d_integrate_drift";
+        s = dem2d_integrate_drift(&p, ms(x, 2 * n), ms(v, 2 * n), ms(th, n), ms(w, n),
+                                  cs(f, 2 * n), cs(t, n), cs(im, n), cs(ii, n));
+    } else {
+        where = "dem2d_integrate_kick";
+        s = dem2d_integrate_kick(&p, ms(v, 2 * n), ms(w, n), ms(f, 2 * n), ms(t, n), cs(im, n),
+                                 cs(ii, n));
+    }
+    count(s);
+    if (s != DEM2D_STATUS_OK) {
+        if (memcmp(keep[0], x, sizeof x) || memcmp(keep[1], v, sizeof v) ||
+            memcmp(keep[2], th, sizeof th) || memcmp(keep[3], w, sizeof w) ||
+            memcmp(keep[4], f, sizeof f) || memcmp(keep[5], t, sizeof t))
+            return violation("an array was written on an error", s);
+    } else if (drift ? !all_finite(x, 2 * n) || !all_finite(th, n)
+                     : !all_finite(f, 2 * n) || !all_finite(t, n)) {
+        return violation("OK with a non-finite state", s);
+    } else if (!all_finite(v, 2 * n) || !all_finite(w, n)) {
+        return violation("OK with a non-finite velocity", s);
+    }
+    return 0;
+}
+
 static int same(const double *a, const double *b, size_t n) {
     return memcmp(a, b, n * sizeof(double)) == 0;
 }
@@ -459,8 +514,9 @@ int main(int argc, char **argv) {
     rng_state = seed * 0x9E3779B97F4A7C15ULL + 1;
     for (unsigned long k = 0; k < rounds; k++) {
         int bad;
-        switch (below(5)) {
+        switch (below(6)) {
         case 0: bad = fuzz_contact_forces(); break;
+        case 5: bad = fuzz_integrate(); break;
         case 1: bad = fuzz_stress_and_step(); break;
         case 2: bad = fuzz_scene(); break;
         case 3: bad = fuzz_voidcell(); break;
