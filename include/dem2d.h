@@ -146,6 +146,11 @@ enum dem2d_status
   // (`dem2d_scene_packing_stability_limit`), or below its Gershgorin
   // bound (`dem2d_scene_packing_critical_time_step`) to be safe.
   DEM2D_STATUS_UNSTABLE_STEP = 24,
+  // The memory a scene (or another allocation the library makes) needs
+  // could not be allocated; nothing was created or written. Use a
+  // smaller capacity, or `dem2d_scene_size_bytes` and
+  // `dem2d_scene_init_in` with memory of the caller's.
+  DEM2D_STATUS_OUT_OF_MEMORY = 25,
 };
 #ifndef __cplusplus
 typedef int32_t dem2d_status;
@@ -339,10 +344,11 @@ typedef struct dem2d_scene_config {
   int32_t periodic;
   // Normal stiffness (force / length, > 0).
   double kn;
-  // Tangential stiffness (force / length, >= 0); with `mu = 0` the
-  // frictionless law is used and no tangential history is stored.
+  // Tangential stiffness (force / length, >= 0, finite even when unused);
+  // with `mu = 0` the frictionless law is used and no tangential
+  // history is stored.
   double kt;
-  // Friction coefficient (>= 0).
+  // Friction coefficient (>= 0, finite).
   double mu;
   // Normal damping ratio in `[0, 1)`.
   double damping_ratio;
@@ -653,7 +659,10 @@ dem2d_status dem2d_contact_law_history_len(const struct dem2d_contact_law *law, 
 // masses `<= 0` (`NON_POSITIVE_VALUE`), `dt < 0` or a bad law
 // (`INVALID_ARGUMENT`), an output overlapping another array
 // (`INVALID_ARGUMENT`), an overlap beyond the limit
-// (`OVERLAP_TOO_LARGE`).
+// (`OVERLAP_TOO_LARGE`), a force, torque or history that would not be
+// finite (`NON_FINITE_STATE`). Inputs up to `1e30` in magnitude (masses
+// included) always give finite results; beyond, every pair is first
+// evaluated alone into temporaries (twice the cost) to decide this.
 //
 // Ownership: every pointer, including those inside the structs, is
 // borrowed for the call only; the caller allocates and frees everything.
@@ -749,7 +758,9 @@ dem2d_status dem2d_integrate_kick(const struct dem2d_integrate_params *params,
 // packing's own bound (`dem2d_scene_packing_critical_time_step`).
 //
 // Errors (nothing written): NULL pointers, an empty array
-// (`LENGTH_MISMATCH`), NaN or infinity, inverse masses `<= 0`, a bad law.
+// (`LENGTH_MISMATCH`), NaN or infinity, inverse masses `<= 0`, a bad law,
+// masses and stiffnesses so extreme that the step is infinite or
+// rounds to zero (`NON_FINITE_STATE`).
 //
 // Ownership: everything is borrowed for the call only. Thread-safe.
 //
@@ -777,7 +788,7 @@ dem2d_status dem2d_critical_time_step(const struct dem2d_contact_law *law,
 // Errors (nothing written): NULL pointers, wrong lengths, indices out of
 // range, NaN or infinity, `volume <= 0` or inverse masses `<= 0`
 // (`NON_POSITIVE_VALUE`), a loaded pair whose centres coincide
-// (`INVALID_ARGUMENT`).
+// (`INVALID_ARGUMENT`), a stress that is not finite (`NON_FINITE_STATE`).
 //
 // Ownership: everything is borrowed for the call only. Thread-safe.
 //
@@ -871,11 +882,14 @@ dem2d_status dem2d_scene_init_in(const struct dem2d_scene_config *config,
 // receives its identifier (0, 1, 2, ... in insertion order; `id` may be
 // NULL). Its mass is `m = density * pi * radius^2 * thickness` (the
 // configuration's `thickness`: `density` is per volume) and its moment of
-// inertia `m * radius^2 / 2`, a uniform disk's. Non-finite values:
-// `DEM2D_STATUS_NON_FINITE_INPUT`; radius or density <= 0:
-// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
-// `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
-// one scene.
+// inertia `m * radius^2 / 2`, a uniform disk's. In a periodic cell the
+// position is wrapped into the cell here (the scene reports the wrapped
+// position). Non-finite values: `DEM2D_STATUS_NON_FINITE_INPUT`; radius
+// or density <= 0: `DEM2D_STATUS_NON_POSITIVE_VALUE`; a mass or moment of
+// inertia that underflows to 0 or overflows, or a position more than
+// 2^20 cell lengths from a periodic cell: `DEM2D_STATUS_INVALID_ARGUMENT`;
+// a full scene: `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not
+// thread-safe on one scene.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -932,7 +946,12 @@ dem2d_status dem2d_scene_set_motion(struct dem2d_scene *scene,
 
 // Advances the scene by `dt`; `stats` (may be NULL) receives what the step
 // measured. On error nothing is written and the scene is as before the
-// step. Not thread-safe on one scene.
+// step, bit for bit: every particle's position, velocity, angle and spin,
+// the cell, the time and the step count. The first step after a change
+// (disks added, motion, cell or parameters set) first evaluates the
+// forces of the current state, which moves nothing; that evaluation
+// (forces, contacts, the internal particle order) stays committed when
+// the step itself then fails. Not thread-safe on one scene.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -986,6 +1005,10 @@ dem2d_status dem2d_scene_run(struct dem2d_scene *scene,
 // on the contact network) or `dem2d_scene_packing_stability_limit` (the
 // limit itself); this one suits a scene before its contacts form.
 //
+// Infinity for an empty scene. For a scene with disks, a step that is
+// infinite or rounds to zero (extreme masses or stiffness) gives
+// `DEM2D_STATUS_NON_FINITE_STATE`.
+//
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
 // gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
@@ -1037,6 +1060,8 @@ dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, si
 // stress of the forces last evaluated: before the first step, or after
 // disks were added or moved, call `dem2d_scene_compute_forces` first
 // (otherwise it reads zeros, or the forces of the last step).
+// A stress that is not finite gives `DEM2D_STATUS_NON_FINITE_STATE`
+// (nothing written).
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -1297,7 +1322,10 @@ dem2d_status dem2d_voidcell_max_cells(size_t n_contacts, size_t *cells);
 // (`EMPTY_GRAPH`), crossing branch vectors (`NON_PLANAR_GRAPH`), a
 // workspace that is too small (`BUFFER_TOO_SMALL`) or not 8-byte aligned
 // (`MISALIGNED_BUFFER`), a table that overlaps an input or the workspace
-// (`INVALID_ARGUMENT`), options out of range (`INVALID_ARGUMENT`).
+// (`INVALID_ARGUMENT`), options out of range (`INVALID_ARGUMENT`), a
+// void cell of zero or negative area (`ZERO_AREA_CELL`), a result that
+// is not finite, of a motion near the largest floats
+// (`NON_FINITE_STATE`; nothing written, `*n_cells` neither).
 //
 // Ownership: every pointer is borrowed for the call only; the caller
 // allocates and frees the workspace and the tables. Thread-safe as long as
@@ -1525,7 +1553,8 @@ dem2d_status dem2d_scene_get_wall_contacts(struct dem2d_scene *scene,
 //
 // Errors (nothing written): a non-finite origin or area
 // `DEM2D_STATUS_NON_FINITE_INPUT`; an area <= 0
-// `DEM2D_STATUS_NON_POSITIVE_VALUE`.
+// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a stress that is not finite (an area
+// so small that it overflows) `DEM2D_STATUS_NON_FINITE_STATE`.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output
@@ -1553,7 +1582,8 @@ dem2d_status dem2d_scene_wall_stress(struct dem2d_scene *scene,
 //
 // Errors (nothing written): a non-finite area
 // `DEM2D_STATUS_NON_FINITE_INPUT`; an area <= 0
-// `DEM2D_STATUS_NON_POSITIVE_VALUE`.
+// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a stress that is not finite (an area
+// so small that it overflows) `DEM2D_STATUS_NON_FINITE_STATE`.
 //
 // Handle calls: the scene stays owned by whoever created it; every other
 // pointer is borrowed for the call only. A NULL scene or required output

@@ -77,6 +77,11 @@ pub enum Status {
     /// (`dem2d_scene_packing_stability_limit`), or below its Gershgorin
     /// bound (`dem2d_scene_packing_critical_time_step`) to be safe.
     UnstableStep = 24,
+    /// The memory a scene (or another allocation the library makes) needs
+    /// could not be allocated; nothing was created or written. Use a
+    /// smaller capacity, or `dem2d_scene_size_bytes` and
+    /// `dem2d_scene_init_in` with memory of the caller's.
+    OutOfMemory = 25,
 }
 
 /// The crate's result type.
@@ -84,7 +89,7 @@ pub type Result<T> = core::result::Result<T, Status>;
 
 impl Status {
     /// Every status, in numeric order.
-    pub const ALL: [Status; 25] = [
+    pub const ALL: [Status; 26] = [
         Status::Ok,
         Status::NullPointer,
         Status::InvalidArgument,
@@ -110,6 +115,7 @@ impl Status {
         Status::NotConverged,
         Status::StepTooLarge,
         Status::UnstableStep,
+        Status::OutOfMemory,
     ];
 
     /// Converts a raw integer (from C) into a status, if it names one.
@@ -147,6 +153,7 @@ impl Status {
             Status::UnstableStep => {
                 "step above the contact network's stability limit (state restored)"
             }
+            Status::OutOfMemory => "out of memory (nothing created)",
         }
     }
 }

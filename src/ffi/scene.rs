@@ -28,10 +28,11 @@ pub struct dem2d_scene_config {
     pub periodic: i32,
     /// Normal stiffness (force / length, > 0).
     pub kn: f64,
-    /// Tangential stiffness (force / length, >= 0); with `mu = 0` the
-    /// frictionless law is used and no tangential history is stored.
+    /// Tangential stiffness (force / length, >= 0, finite even when unused);
+    /// with `mu = 0` the frictionless law is used and no tangential
+    /// history is stored.
     pub kt: f64,
-    /// Friction coefficient (>= 0).
+    /// Friction coefficient (>= 0, finite).
     pub mu: f64,
     /// Normal damping ratio in `[0, 1)`.
     pub damping_ratio: f64,
@@ -116,7 +117,15 @@ impl dem2d_scene_config {
         if self.max_pairs > 0 {
             caps.pairs = self.max_pairs;
         }
-        let model = if self.mu > 0.0 || self.mu.is_nan() {
+        // Both friction fields are checked, also when `mu = 0` leaves `kt`
+        // unused: a negative or non-finite value is a mistake either way.
+        if !(self.mu.is_finite() && self.kt.is_finite()) {
+            return Err(Status::NonFiniteInput);
+        }
+        if self.mu < 0.0 || self.kt < 0.0 {
+            return Err(Status::InvalidArgument);
+        }
+        let model = if self.mu > 0.0 {
             ContactModel::LinearCoulomb(LinearCoulomb {
                 kn: self.kn,
                 kt: self.kt,
@@ -371,11 +380,14 @@ pub(super) unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'st
 /// receives its identifier (0, 1, 2, ... in insertion order; `id` may be
 /// NULL). Its mass is `m = density * pi * radius^2 * thickness` (the
 /// configuration's `thickness`: `density` is per volume) and its moment of
-/// inertia `m * radius^2 / 2`, a uniform disk's. Non-finite values:
-/// `DEM2D_STATUS_NON_FINITE_INPUT`; radius or density <= 0:
-/// `DEM2D_STATUS_NON_POSITIVE_VALUE`; a full scene:
-/// `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not thread-safe on
-/// one scene.
+/// inertia `m * radius^2 / 2`, a uniform disk's. In a periodic cell the
+/// position is wrapped into the cell here (the scene reports the wrapped
+/// position). Non-finite values: `DEM2D_STATUS_NON_FINITE_INPUT`; radius
+/// or density <= 0: `DEM2D_STATUS_NON_POSITIVE_VALUE`; a mass or moment of
+/// inertia that underflows to 0 or overflows, or a position more than
+/// 2^20 cell lengths from a periodic cell: `DEM2D_STATUS_INVALID_ARGUMENT`;
+/// a full scene: `DEM2D_STATUS_CAPACITY_EXCEEDED` (scene unchanged). Not
+/// thread-safe on one scene.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -470,7 +482,12 @@ pub unsafe extern "C" fn dem2d_scene_set_motion(
 
 /// Advances the scene by `dt`; `stats` (may be NULL) receives what the step
 /// measured. On error nothing is written and the scene is as before the
-/// step. Not thread-safe on one scene.
+/// step, bit for bit: every particle's position, velocity, angle and spin,
+/// the cell, the time and the step count. The first step after a change
+/// (disks added, motion, cell or parameters set) first evaluates the
+/// forces of the current state, which moves nothing; that evaluation
+/// (forces, contacts, the internal particle order) stays committed when
+/// the step itself then fails. Not thread-safe on one scene.
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -567,6 +584,10 @@ pub unsafe extern "C" fn dem2d_scene_run(
 /// on the contact network) or `dem2d_scene_packing_stability_limit` (the
 /// limit itself); this one suits a scene before its contacts form.
 ///
+/// Infinity for an empty scene. For a scene with disks, a step that is
+/// infinite or rounds to zero (extreme masses or stiffness) gives
+/// `DEM2D_STATUS_NON_FINITE_STATE`.
+///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
 /// gives `DEM2D_STATUS_NULL_POINTER`, a released or never-initialised one
@@ -587,7 +608,12 @@ pub unsafe extern "C" fn dem2d_scene_critical_time_step(
         // SAFETY: handle and out-pointer contracts.
         unsafe {
             let s = handle(scene)?;
-            *out(dt)? = s.critical_time_step();
+            let d = out(dt)?;
+            let step = s.critical_time_step();
+            if !(s.is_empty() || step.is_finite() && step > 0.0) {
+                return Err(Status::NonFiniteState);
+            }
+            *d = step;
         }
         Ok(())
     })
@@ -657,6 +683,8 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 /// stress of the forces last evaluated: before the first step, or after
 /// disks were added or moved, call `dem2d_scene_compute_forces` first
 /// (otherwise it reads zeros, or the forces of the last step).
+/// A stress that is not finite gives `DEM2D_STATUS_NON_FINITE_STATE`
+/// (nothing written).
 ///
 /// Handle calls: the scene stays owned by whoever created it; every other
 /// pointer is borrowed for the call only. A NULL scene or required output
@@ -680,7 +708,11 @@ pub unsafe extern "C" fn dem2d_scene_stress(
         let s = unsafe { handle(scene)? };
         let dst = unsafe { slice_mut(sigma, 4)? };
         let m = s.stress(kinetic != 0);
-        dst.copy_from_slice(&[m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]]);
+        let sigma = [m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]];
+        if !sigma.iter().all(|v| v.is_finite()) {
+            return Err(Status::NonFiniteState);
+        }
+        dst.copy_from_slice(&sigma);
         Ok(())
     })
 }

@@ -155,9 +155,13 @@ fn statics<'a>(a: &mut Arena<'a>, n: usize) -> Result<Static<'a>> {
 
 fn pair_values<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<PairValues<'a>> {
     Ok(PairValues {
-        hist: a.take(c.pairs * hl)?,
+        hist: a.take(c.pairs.checked_mul(hl).ok_or(Status::CapacityExceeded)?)?,
         force: a.take(c.pairs)?,
-        wall_hist: a.take(c.wall_pairs * hl)?,
+        wall_hist: a.take(
+            c.wall_pairs
+                .checked_mul(hl)
+                .ok_or(Status::CapacityExceeded)?,
+        )?,
         wall_force: a.take(c.wall_pairs)?,
         wall_total: a.take(c.walls)?,
     })
@@ -200,9 +204,14 @@ fn layout<'a>(a: &mut Arena<'a>, c: &Capacities, hl: usize) -> Result<Storage<'a
             acc: a.take(n)?,
             acc_w: a.take(n)?,
             bin: a.take(n)?,
-            counts: a.take(c.bins.max(9) + 1)?,
+            counts: a.take(
+                c.bins
+                    .max(9)
+                    .checked_add(1)
+                    .ok_or(Status::CapacityExceeded)?,
+            )?,
             perm: a.take(n)?,
-            rows: a.take(n + 1)?,
+            rows: a.take(n.checked_add(1).ok_or(Status::CapacityExceeded)?)?,
             mag2: a.take(n)?,
         },
     })
@@ -274,8 +283,19 @@ pub struct Scene<'a> {
 }
 
 impl<'a> Scene<'a> {
+    /// How far from a periodic cell, in cell lengths (scaled coordinates),
+    /// [`Scene::add_disk`] accepts a position: `2^20`, so that the integer
+    /// image shift of the wrap is exact and the wrapped position keeps all
+    /// but 20 bits of its precision.
+    pub const MAX_CELLS_AWAY: Real = (1u32 << 20) as Real;
+
     /// Bytes a caller buffer must have for [`Scene::init_in`].
+    /// `CapacityExceeded` for more particles than [`Scene::init_in`] takes
+    /// (`u32::MAX / 2`) or a size that overflows `usize`.
     pub fn size_bytes(caps: &Capacities, params: &StepParams) -> Result<usize> {
+        if caps.particles > u32::MAX as usize / 2 {
+            return Err(Status::CapacityExceeded);
+        }
         let mut a = Arena::counting();
         layout(&mut a, caps, params.model.history_len())?;
         Ok(a.used())
@@ -345,6 +365,14 @@ impl<'a> Scene<'a> {
     /// Adds a disk; returns its identifier (the insertion index).
     /// Refuses non-finite values, non-positive radius or density, and a full
     /// scene ([`Status::CapacityExceeded`], scene unchanged).
+    ///
+    /// In a periodic cell the position is wrapped into the cell here (the
+    /// scene stores and reports the wrapped position), so that no later
+    /// step changes it by wrapping; a position more than
+    /// [`Scene::MAX_CELLS_AWAY`] cell lengths from the cell is refused with
+    /// [`Status::InvalidArgument`]. A radius and density whose mass or
+    /// moment of inertia (or their inverses) underflow to zero or overflow
+    /// give [`Status::InvalidArgument`].
     pub fn add_disk(&mut self, d: &Disk) -> Result<u32> {
         let vals = [d.x.x, d.x.y, d.radius, d.density, d.v.x, d.v.y, d.omega];
         if !vals.iter().all(|v| v.is_finite()) {
@@ -358,8 +386,37 @@ impl<'a> Scene<'a> {
         }
         let k = self.n;
         let mass = d.density * core::f64::consts::PI * d.radius * d.radius * self.params.thickness;
+        let inertia = 0.5 * mass * d.radius * d.radius;
+        let usable = |m: Real| m.is_finite() && m > 0.0 && (1.0 / m).is_finite();
+        if !(usable(mass) && usable(inertia)) {
+            return Err(Status::InvalidArgument);
+        }
+        let x = if self.cell.periodic {
+            let h_inv = inverse(&self.cell.h).ok_or(Status::DegenerateCell)?;
+            let s = h_inv * (d.x - self.cell.origin);
+            if !(s.x.abs() <= Self::MAX_CELLS_AWAY && s.y.abs() <= Self::MAX_CELLS_AWAY) {
+                return Err(Status::InvalidArgument);
+            }
+            // Wrapped until the wrap leaves it in place: a shift can round
+            // onto the far edge of the cell, which the next wrap (the
+            // first rebuild's) would move again.
+            let mut x = self.cell.wrap(&h_inv, d.x).0;
+            for _ in 0..4 {
+                let (y, m) = self.cell.wrap(&h_inv, x);
+                if m == [0, 0] {
+                    break;
+                }
+                x = y;
+            }
+            if self.cell.wrap(&h_inv, x).1 != [0, 0] {
+                return Err(Status::InvalidArgument);
+            }
+            x
+        } else {
+            d.x
+        };
         let c = &mut self.s.cur;
-        c.x[k] = d.x;
+        c.x[k] = x;
         c.v[k] = d.v;
         c.theta[k] = 0.0;
         c.omega[k] = d.omega;
@@ -372,7 +429,7 @@ impl<'a> Scene<'a> {
         st.mass[k] = 1.0 / st.inv_mass[k];
         st.inertia[k] = 1.0 / st.inv_inertia[k];
         st.id[k] = k as u32;
-        st.x_ref[k] = d.x;
+        st.x_ref[k] = x;
         self.n += 1;
         self.r_max = self.r_max.max(d.radius);
         self.invalidate();
@@ -561,12 +618,23 @@ impl<'a> Scene<'a> {
 
 #[cfg(feature = "alloc")]
 impl Scene<'static> {
-    /// A scene owning its storage, allocated once here.
+    /// A scene owning its storage, allocated once here. A size that
+    /// overflows gives `CapacityExceeded`, an allocation that fails
+    /// `OutOfMemory` (never an abort).
     pub fn new(caps: Capacities, params: StepParams, cell: Cell) -> Result<Scene<'static>> {
+        params.validate()?;
+        cell.validate()?;
         let bytes = Scene::size_bytes(&caps, &params)?;
         let words = bytes.div_ceil(8).max(1);
-        let v = alloc::vec![0u64; words].into_boxed_slice();
-        let ptr = alloc::boxed::Box::into_raw(v) as *mut u64;
+        let layout =
+            core::alloc::Layout::array::<u64>(words).map_err(|_| Status::CapacityExceeded)?;
+        // SAFETY: `layout` has a non-zero size (`words >= 1`). The zeroed
+        // block is then owned as a `Box<[u64]>` of `words` values: the
+        // layout is exactly that of such a box, and zero is a valid u64.
+        let ptr = unsafe { alloc::alloc::alloc_zeroed(layout) } as *mut u64;
+        if ptr.is_null() {
+            return Err(Status::OutOfMemory);
+        }
         // SAFETY: the allocation lives until `Drop` frees it, after the last
         // use of the slices carved from it; it is 8-aligned (u64) and
         // `words * 8 >= bytes`.

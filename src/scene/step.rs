@@ -112,13 +112,20 @@ impl<'a> Scene<'a> {
     /// `dt`; `DegenerateCell`; `CapacityExceeded` when a pair list outgrows
     /// its capacity; `StepTooLarge` when the step would move a particle
     /// further than the skin covers (half the skin, less what a compression
-    /// of the cell takes); `OverlapTooLarge` and `NonFiniteState` for an unstable step.
+    /// of the cell takes), or with skin 0 in an open box further than the
+    /// box's longer side; `OverlapTooLarge` and `NonFiniteState` for an
+    /// unstable step, and `NonFiniteState` also for a step whose energies
+    /// or mean forces, or the square of a velocity or acceleration,
+    /// overflow.
     ///
     /// The first step after a change of particles, walls, motion or
     /// parameters first evaluates the forces of the current state
     /// ([`Scene::compute_forces`]); that evaluation is a transaction of its
     /// own (it moves nothing, but may re-order particles) and stays
-    /// committed if the step itself then fails.
+    /// committed if the step itself then fails. It keeps every particle's
+    /// position, velocity, angle and spin bit for bit (positions are
+    /// wrapped into a periodic cell when they are added), so a refused
+    /// step changes no particle's motion.
     pub fn step(&mut self, dt: Real) -> Result<StepStats> {
         if !dt.is_finite() {
             return Err(Status::NonFiniteInput);
@@ -326,6 +333,14 @@ impl<'a> Scene<'a> {
             let need = skin_for_step(&m, self.r_max, step_delta, step_wall);
             if need > list_skin {
                 if list_skin > 0.0 {
+                    return Err(Status::StepTooLarge);
+                }
+                // An open box has no cell for the widened list to outgrow:
+                // a step that needs a skin wider than the box itself moves
+                // disks further than the box in one step.
+                let h = &self.cell.h;
+                let side = h.column(0).norm().max(h.column(1).norm());
+                if !self.cell.periodic && (need.is_nan() || need > side) {
                     return Err(Status::StepTooLarge);
                 }
                 list_skin = need;
@@ -759,6 +774,43 @@ impl<'a> Scene<'a> {
             st.unbalanced_ratio = Real::NAN;
             st.kinetic_translational = Real::NAN;
             st.kinetic_rotational = Real::NAN;
+        }
+
+        // A step (not an evaluation, which moves nothing) whose velocity
+        // or acceleration squared overflows, or (when they are computed)
+        // whose energies or mean forces exceed the largest float, would be
+        // reported as a good step that no later step can follow.
+        let measured = st.kinetic_translational
+            + st.kinetic_rotational
+            + st.mean_contact_force
+            + st.mean_unbalanced_force;
+        if dt > 0.0
+            && (!(v_max.is_finite() && a_max.is_finite()) || (stats && !measured.is_finite()))
+        {
+            return Err(Status::NonFiniteState);
+        }
+
+        // An evaluation (dt = 0) moves nothing: it keeps the committed
+        // motion bit for bit, where the drift's `o + (x - o)` would round
+        // and `v + 0 a` turn -0 into +0 (beyond the wrap of a rebuild).
+        if dt == 0.0 {
+            let s = &mut self.s;
+            let (src, dst) = (&s.cur, &mut s.nxt);
+            for k in 0..n {
+                let o = if rebuild {
+                    s.scratch.perm[k] as usize
+                } else {
+                    k
+                };
+                dst.x[k] = if rebuild {
+                    s.stat_nxt.x_ref[k]
+                } else {
+                    src.x[k]
+                };
+                dst.v[k] = src.v[o];
+                dst.theta[k] = src.theta[o];
+                dst.omega[k] = src.omega[o];
+            }
         }
 
         // Commit.

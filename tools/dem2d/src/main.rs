@@ -383,6 +383,7 @@ fn run(
     stop_after: Option<u64>,
 ) -> Result<(), String> {
     let dir = PathBuf::from(&sf.output);
+    experiment::preflight(sf)?;
     prepare_output(&dir, force)?;
     let io = |e: std::io::Error| format!("writing into {}: {e}", dir.display());
     output::write(&dir, "scene.toml", &sf.to_toml()).map_err(io)?;
@@ -718,7 +719,7 @@ fn run_walled(
     // The prepared specimen is checkpointed before its first increment:
     // deposition and consolidation are a third of a run.
     if every > 0 || stop_after == Some(0) {
-        checkpoint_writer(&dir)(&walled_checkpoint::encode(&l)?)?;
+        checkpoint_writer(&dir)(&walled_checkpoint::encode(wf, &l)?)?;
         if stop_after == Some(0) {
             if !quiet {
                 println!(
