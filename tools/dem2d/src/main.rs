@@ -299,6 +299,15 @@ fn operand(v: Option<&String>, missing: &str) -> Result<String, String> {
     }
 }
 
+/// The value of `--jobs`: a positive count.
+fn job_count(v: Option<&String>) -> Result<usize, String> {
+    let v = operand(v, "--jobs needs a count")?;
+    v.parse()
+        .ok()
+        .filter(|j: &usize| *j > 0)
+        .ok_or(format!("--jobs {v}: not a positive count"))
+}
+
 fn prepare_output(dir: &Path, force: bool) -> Result<(), String> {
     if dir.exists() {
         let empty = std::fs::read_dir(dir)
@@ -828,14 +837,7 @@ fn sweep_main(args: &[String]) -> Result<(), String> {
             "--force" => force = true,
             "--quiet" => quiet = true,
             "--out" => out = Some(operand(it.next(), "--out needs a folder")?.into()),
-            "--jobs" => {
-                let v = it.next().ok_or("--jobs needs a count")?;
-                jobs = v
-                    .parse()
-                    .ok()
-                    .filter(|j: &usize| *j > 0)
-                    .ok_or(format!("--jobs {v}: not a positive count"))?;
-            }
+            "--jobs" => jobs = job_count(it.next())?,
             "--mu" => {
                 let v = it.next().ok_or("--mu needs a list such as 0,0.5,10")?;
                 let list: Result<Vec<f64>, _> = v.split(',').map(str::parse::<f64>).collect();

@@ -876,15 +876,8 @@ pub fn main(args: &[String]) -> Result<(), String> {
             "--quick" => quick = true,
             "--force" => force = true,
             "--quiet" => quiet = true,
-            "--out" => out = Some(it.next().ok_or("--out needs a folder")?.into()),
-            "--jobs" => {
-                let v = it.next().ok_or("--jobs needs a count")?;
-                jobs = v
-                    .parse()
-                    .ok()
-                    .filter(|j: &usize| *j > 0)
-                    .ok_or(format!("--jobs {v}: not a positive count"))?;
-            }
+            "--out" => out = Some(crate::operand(it.next(), "--out needs a folder")?.into()),
+            "--jobs" => jobs = crate::job_count(it.next())?,
             s => return Err(format!("reproduce: unknown argument {s}\n{}", crate::USAGE)),
         }
     }

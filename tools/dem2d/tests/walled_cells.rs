@@ -1,26 +1,13 @@
 //! The void cells along a walled run, through the command: the files it
 //! writes and the identities they must satisfy.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{dem2d, tmp, TINY_WALLED};
+use std::path::Path;
 
-const TINY_WALLED: &str = r#"
-kind = "walled"
-seed = 4
-[specimen]
-area = 4e-6
-[shearing]
-increment = 5e-4
-final_strain = 0.01
-[cells]
-window = 0.004
-"#;
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("dem2d-cells-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// The tiny walled scene with windows of 0.4 %.
+fn scene() -> String {
+    format!("{TINY_WALLED}[cells]\nwindow = 0.004\n")
 }
 
 /// Header and rows of a CSV; empty fields read as NaN, the first column
@@ -58,20 +45,17 @@ fn csv(path: &Path, drop_first: bool) -> (Vec<String>, Vec<Vec<f64>>) {
 
 #[test]
 fn the_cells_of_a_walled_run_tile_it_and_their_strains_average_to_the_walls() {
-    let dir = tmp("run");
-    let scene = dir.join("walled.toml");
-    std::fs::write(&scene, TINY_WALLED).unwrap();
+    let dir = tmp("cells", "run");
+    let file = dir.join("walled.toml");
+    std::fs::write(&file, scene()).unwrap();
     let out = dir.join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--quiet",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let o = dem2d(&[
+        "run",
+        file.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in [
         "cell_evolution.svg",

@@ -1,36 +1,12 @@
 //! A walled run checkpoints its prepared specimen before shearing, and a
 //! run resumed from it ends as the uninterrupted one.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-const TINY_WALLED: &str = r#"
-kind = "walled"
-seed = 4
-[specimen]
-area = 4e-6
-[shearing]
-increment = 5e-4
-final_strain = 0.01
-"#;
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("dem2d-wckpt-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn dem2d(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_dem2d"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::{dem2d, tmp, TINY_WALLED};
 
 #[test]
 fn a_run_stopped_after_its_preparation_resumes_bit_for_bit() {
-    let dir = tmp("prepared");
+    let dir = tmp("wckpt", "prepared");
     let scene = dir.join("walled.toml");
     std::fs::write(&scene, TINY_WALLED).unwrap();
     let (whole, part) = (dir.join("whole"), dir.join("part"));
