@@ -53,14 +53,16 @@ int main(void) {
     CHECK(dem2d_scene_get_positions(sc, before, 2 * N));
     struct dem2d_step_stats st;
     CHECK(dem2d_scene_compute_forces(sc, &st));
-    CHECK(dem2d_scene_get_positions(sc, after, 2 * N));
+    /* Read-only queries take a const handle. */
+    const struct dem2d_scene *view = sc;
+    CHECK(dem2d_scene_get_positions(view, after, 2 * N));
     for (int k = 0; k < 2 * N; ++k) {
         if (before[k] != after[k]) {
             fprintf(stderr, "compute_forces moved disk %d\n", k / 2);
             return 1;
         }
     }
-    CHECK(dem2d_scene_stress(sc, 0, sigma));
+    CHECK(dem2d_scene_stress(view, 0, sigma));
     if (!(sigma[0] < 0.0 && sigma[3] < 0.0)) {
         fprintf(stderr, "the lattice is compressed: the stress must be negative\n");
         return 1;

@@ -922,7 +922,7 @@ dem2d_status dem2d_scene_add_disk(struct dem2d_scene *scene,
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_len(struct dem2d_scene *scene, size_t *len);
+dem2d_status dem2d_scene_len(const struct dem2d_scene *scene, size_t *len);
 
 // Sets the velocity `(vx, vy)` and spin `omega` of particle `id`.
 // Unknown id: `DEM2D_STATUS_INDEX_OUT_OF_RANGE`.
@@ -1020,7 +1020,7 @@ dem2d_status dem2d_scene_run(struct dem2d_scene *scene,
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_critical_time_step(struct dem2d_scene *scene, double *dt);
+dem2d_status dem2d_scene_critical_time_step(const struct dem2d_scene *scene, double *dt);
 
 // Copies positions into `xy` as `x0, y0, x1, y1, ...` in id order.
 // `len` must be exactly `2 * n` (`DEM2D_STATUS_LENGTH_MISMATCH`
@@ -1037,7 +1037,7 @@ dem2d_status dem2d_scene_critical_time_step(struct dem2d_scene *scene, double *d
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, size_t len);
+dem2d_status dem2d_scene_get_positions(const struct dem2d_scene *scene, double *xy, size_t len);
 
 // Copies fluctuating velocities into `v` as `vx0, vy0, ...` in id order;
 // `len` must be `2 * n`.
@@ -1053,7 +1053,7 @@ dem2d_status dem2d_scene_get_positions(struct dem2d_scene *scene, double *xy, si
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, size_t len);
+dem2d_status dem2d_scene_get_velocities(const struct dem2d_scene *scene, double *v, size_t len);
 
 // The average contact stress (tension positive), row-major into
 // `sigma[4]`; with `kinetic != 0` the kinetic term is included. It is the
@@ -1074,7 +1074,7 @@ dem2d_status dem2d_scene_get_velocities(struct dem2d_scene *scene, double *v, si
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_stress(struct dem2d_scene *scene, int32_t kinetic, double *sigma);
+dem2d_status dem2d_scene_stress(const struct dem2d_scene *scene, int32_t kinetic, double *sigma);
 
 // Replaces the contact law (the other step parameters are kept). A law
 // with more history per contact than the scene was created with (a
@@ -1132,7 +1132,7 @@ dem2d_status dem2d_scene_set_velocity_gradient(struct dem2d_scene *scene, const 
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_get_cell(struct dem2d_scene *scene, double *h);
+dem2d_status dem2d_scene_get_cell(const struct dem2d_scene *scene, double *h);
 
 // Copies spins (counter-clockwise positive) into `omega` in id order;
 // `len` must be exactly `n` (`DEM2D_STATUS_LENGTH_MISMATCH` otherwise;
@@ -1150,7 +1150,7 @@ dem2d_status dem2d_scene_get_cell(struct dem2d_scene *scene, double *h);
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_get_spins(struct dem2d_scene *scene, double *omega, size_t len);
+dem2d_status dem2d_scene_get_spins(const struct dem2d_scene *scene, double *omega, size_t len);
 
 // Copies the touching contacts (listed pairs whose normal force is
 // positive) in particle ids: `pairs` gets `2 n` ids `(i, j)`, `shifts`
@@ -1176,7 +1176,7 @@ dem2d_status dem2d_scene_get_spins(struct dem2d_scene *scene, double *omega, siz
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_get_contacts(struct dem2d_scene *scene,
+dem2d_status dem2d_scene_get_contacts(const struct dem2d_scene *scene,
                                       uint32_t *pairs,
                                       int32_t *shifts,
                                       double *forces,
@@ -1468,7 +1468,7 @@ dem2d_status dem2d_scene_set_wall_end_velocities(struct dem2d_scene *scene,
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_wall_count(struct dem2d_scene *scene, size_t *n_walls);
+dem2d_status dem2d_scene_wall_count(const struct dem2d_scene *scene, size_t *n_walls);
 
 // Copies the walls as they are now (moved by the steps so far) into
 // `walls`, in index order; `len` must be exactly the number of walls
@@ -1486,7 +1486,9 @@ dem2d_status dem2d_scene_wall_count(struct dem2d_scene *scene, size_t *n_walls);
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_get_walls(struct dem2d_scene *scene, struct dem2d_wall *walls, size_t len);
+dem2d_status dem2d_scene_get_walls(const struct dem2d_scene *scene,
+                                   struct dem2d_wall *walls,
+                                   size_t len);
 
 // Copies the net contact force the disks exert on each wall in the last
 // step (force; zero before the first step) into `f` as `fx0, fy0, fx1,
@@ -1505,7 +1507,7 @@ dem2d_status dem2d_scene_get_walls(struct dem2d_scene *scene, struct dem2d_wall 
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_get_wall_forces(struct dem2d_scene *scene, double *f, size_t len);
+dem2d_status dem2d_scene_get_wall_forces(const struct dem2d_scene *scene, double *f, size_t len);
 
 // Copies the touching disk-wall contacts of the last step's force
 // evaluation (none before the first step), in the scene's order of wall
@@ -1533,7 +1535,7 @@ dem2d_status dem2d_scene_get_wall_forces(struct dem2d_scene *scene, double *f, s
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_get_wall_contacts(struct dem2d_scene *scene,
+dem2d_status dem2d_scene_get_wall_contacts(const struct dem2d_scene *scene,
                                            uint32_t *disks,
                                            uint32_t *walls,
                                            double *points,
@@ -1567,7 +1569,7 @@ dem2d_status dem2d_scene_get_wall_contacts(struct dem2d_scene *scene,
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_wall_stress(struct dem2d_scene *scene,
+dem2d_status dem2d_scene_wall_stress(const struct dem2d_scene *scene,
                                      double origin_x,
                                      double origin_y,
                                      double area,
@@ -1596,7 +1598,9 @@ dem2d_status dem2d_scene_wall_stress(struct dem2d_scene *scene,
 // Every non-NULL pointer must be valid for the reads and writes this
 // documentation describes, for the duration of the call; a scene pointer
 // must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
-dem2d_status dem2d_scene_stress_in_area(struct dem2d_scene *scene, double area, double *sigma);
+dem2d_status dem2d_scene_stress_in_area(const struct dem2d_scene *scene,
+                                        double area,
+                                        double *sigma);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -376,6 +376,21 @@ pub(super) unsafe fn handle<'a>(s: *mut dem2d_scene) -> Result<&'a mut Scene<'st
     Ok(&mut h.scene)
 }
 
+/// A live handle for a read-only query, or `InvalidHandle` /
+/// `NullPointer`.
+///
+/// Caller's obligations:
+/// A non-null `s` must point to a handle from `dem2d_scene_new` or
+/// `dem2d_scene_init_in` (released or not), not written meanwhile.
+pub(super) unsafe fn handle_ref<'a>(s: *const dem2d_scene) -> Result<&'a Scene<'static>> {
+    // SAFETY: per the callers' contracts, a non-null `s` points to a handle.
+    let h = unsafe { s.as_ref().ok_or(Status::NullPointer)? };
+    if h.magic != MAGIC {
+        return Err(Status::InvalidHandle);
+    }
+    Ok(&h.scene)
+}
+
 /// Adds a disk at rest at `(x, y)` with `radius` and `density`; `*id`
 /// receives its identifier (0, 1, 2, ... in insertion order; `id` may be
 /// NULL). Its mass is `m = density * pi * radius^2 * thickness` (the
@@ -435,11 +450,11 @@ pub unsafe extern "C" fn dem2d_scene_add_disk(
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
-pub unsafe extern "C" fn dem2d_scene_len(scene: *mut dem2d_scene, len: *mut usize) -> Status {
+pub unsafe extern "C" fn dem2d_scene_len(scene: *const dem2d_scene, len: *mut usize) -> Status {
     guard(|| {
         // SAFETY: handle and out-pointer contracts.
         unsafe {
-            let s = handle(scene)?;
+            let s = handle_ref(scene)?;
             *out(len)? = s.len();
         }
         Ok(())
@@ -601,13 +616,13 @@ pub unsafe extern "C" fn dem2d_scene_run(
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_critical_time_step(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     dt: *mut f64,
 ) -> Status {
     guard(|| {
         // SAFETY: handle and out-pointer contracts.
         unsafe {
-            let s = handle(scene)?;
+            let s = handle_ref(scene)?;
             let d = out(dt)?;
             let step = s.critical_time_step();
             if !(s.is_empty() || step.is_finite() && step > 0.0) {
@@ -636,13 +651,13 @@ pub unsafe extern "C" fn dem2d_scene_critical_time_step(
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_positions(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     xy: *mut f64,
     len: usize,
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         // SAFETY: caller lends `len` doubles.
         let dst = unsafe { slice_mut(xy, len)? };
         copy_by_id(s.ids(), s.positions(), dst)
@@ -665,13 +680,13 @@ pub unsafe extern "C" fn dem2d_scene_get_positions(
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_velocities(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     v: *mut f64,
     len: usize,
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         // SAFETY: caller lends `len` doubles.
         let dst = unsafe { slice_mut(v, len)? };
         copy_by_id(s.ids(), s.velocities(), dst)
@@ -699,13 +714,13 @@ pub unsafe extern "C" fn dem2d_scene_get_velocities(
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_stress(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     kinetic: i32,
     sigma: *mut f64,
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract; caller lends 4 doubles.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         let dst = unsafe { slice_mut(sigma, 4)? };
         let m = s.stress(kinetic != 0);
         let sigma = [m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]];
@@ -795,11 +810,11 @@ pub unsafe extern "C" fn dem2d_scene_set_velocity_gradient(
 /// documentation describes, for the duration of the call; a scene pointer
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
-pub unsafe extern "C" fn dem2d_scene_get_cell(scene: *mut dem2d_scene, h: *mut f64) -> Status {
+pub unsafe extern "C" fn dem2d_scene_get_cell(scene: *const dem2d_scene, h: *mut f64) -> Status {
     guard(|| {
         // SAFETY: handle contract; a non-null `h` lends 4 doubles.
         unsafe {
-            let s = handle(scene)?;
+            let s = handle_ref(scene)?;
             *out(h as *mut [f64; 4])? = rows(&s.cell().h);
         }
         Ok(())
@@ -824,13 +839,13 @@ pub unsafe extern "C" fn dem2d_scene_get_cell(scene: *mut dem2d_scene, h: *mut f
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_spins(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     omega: *mut f64,
     len: usize,
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract; caller lends `len` doubles.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         let dst = unsafe { slice_mut(omega, len)? };
         if dst.len() != s.len() {
             return Err(Status::LengthMismatch);
@@ -880,7 +895,7 @@ fn copy_by_id(ids: &[u32], v: &[Vec2], dst: &mut [f64]) -> Result<()> {
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_contacts(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     pairs: *mut u32,
     shifts: *mut i32,
     forces: *mut f64,
@@ -889,7 +904,7 @@ pub unsafe extern "C" fn dem2d_scene_get_contacts(
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract; a non-null `n_contacts` lends one size_t.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         let count = unsafe { out(n_contacts)? };
         let touching = s.pair_forces().iter().filter(|f| f[0] > 0.0).count();
         let two = capacity.checked_mul(2).ok_or(Status::InvalidArgument)?;

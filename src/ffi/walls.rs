@@ -2,7 +2,7 @@
 //! their forces and contacts, and the stresses they give.
 
 use super::boundary::{disjoint, guard, out, range, slice_mut};
-use super::scene::{dem2d_scene, handle};
+use super::scene::{dem2d_scene, handle, handle_ref};
 use super::types::rows;
 use crate::geom::Vec2;
 use crate::status::{Result, Status};
@@ -235,13 +235,13 @@ pub unsafe extern "C" fn dem2d_scene_set_wall_end_velocities(
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_wall_count(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     n_walls: *mut usize,
 ) -> Status {
     guard(|| {
         // SAFETY: handle and out-pointer contracts.
         unsafe {
-            let s = handle(scene)?;
+            let s = handle_ref(scene)?;
             *out(n_walls)? = s.walls().len();
         }
         Ok(())
@@ -266,13 +266,13 @@ pub unsafe extern "C" fn dem2d_scene_wall_count(
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_walls(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     walls: *mut dem2d_wall,
     len: usize,
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract; the caller lends `len` structs.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         let dst = unsafe { slice_mut(walls, len)? };
         if dst.len() != s.walls().len() {
             return Err(Status::LengthMismatch);
@@ -303,13 +303,13 @@ pub unsafe extern "C" fn dem2d_scene_get_walls(
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_wall_forces(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     f: *mut f64,
     len: usize,
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract; the caller lends `len` doubles.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         let dst = unsafe { slice_mut(f, len)? };
         let forces = s.wall_forces();
         if Some(dst.len()) != forces.len().checked_mul(2) {
@@ -352,7 +352,7 @@ pub unsafe extern "C" fn dem2d_scene_get_wall_forces(
 #[allow(clippy::too_many_arguments)]
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_get_wall_contacts(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     disks: *mut u32,
     walls: *mut u32,
     points: *mut f64,
@@ -363,7 +363,7 @@ pub unsafe extern "C" fn dem2d_scene_get_wall_contacts(
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract; a non-null `n_contacts` lends one size_t.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         let count = unsafe { out(n_contacts)? };
         let two = capacity.checked_mul(2).ok_or(Status::InvalidArgument)?;
         // SAFETY: the caller lends `capacity` or `2 capacity` values in
@@ -440,7 +440,7 @@ fn area_of(area: f64) -> Result<f64> {
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_wall_stress(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     origin_x: f64,
     origin_y: f64,
     area: f64,
@@ -448,7 +448,7 @@ pub unsafe extern "C" fn dem2d_scene_wall_stress(
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract; the caller lends 4 doubles.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         let dst = unsafe { slice_mut(sigma, 4)? };
         if !(origin_x.is_finite() && origin_y.is_finite()) {
             return Err(Status::NonFiniteInput);
@@ -488,13 +488,13 @@ pub unsafe extern "C" fn dem2d_scene_wall_stress(
 /// must come from `dem2d_scene_new` or `dem2d_scene_init_in`.
 #[no_mangle]
 pub unsafe extern "C" fn dem2d_scene_stress_in_area(
-    scene: *mut dem2d_scene,
+    scene: *const dem2d_scene,
     area: f64,
     sigma: *mut f64,
 ) -> Status {
     guard(|| {
         // SAFETY: handle contract; the caller lends 4 doubles.
-        let s = unsafe { handle(scene)? };
+        let s = unsafe { handle_ref(scene)? };
         let dst = unsafe { slice_mut(sigma, 4)? };
         let m = s.stress_in_area(area_of(area)?);
         let m = rows(&m);
