@@ -795,14 +795,9 @@ pub fn run(quick: bool, out: &Path, jobs: usize, force: bool, quiet: bool) -> Re
     Ok(())
 }
 
-fn commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
+/// The commit the command was built from (see `build.rs`).
+fn commit() -> &'static str {
+    env!("DEM2D_COMMIT")
 }
 
 fn verdict_counts(rows: &[Row]) -> String {
@@ -831,7 +826,7 @@ fn report(
     let _ = writeln!(s, "# Reproducing the three papers\n");
     let _ = writeln!(
         s,
-        "Written by `dem2d reproduce{}` at commit {} ({} disks in the biaxial scene, {:.0} s; the friction sweep {:.0} s). Every verdict compares with a band fixed in `tools/dem2d/src/reproduce.rs` before the runs. A claim that hangs on a threshold the paper does not give is shown at several thresholds.\n",
+        "Written by `dem2d reproduce{}`, built at commit {} ({} disks in the biaxial scene, {:.0} s; the friction sweep {:.0} s). Every verdict compares with a band fixed in `tools/dem2d/src/reproduce.rs` before the runs. A claim that hangs on a threshold the paper does not give is shown at several thresholds.\n",
         if quick { " --quick" } else { "" },
         commit(),
         sf.particles.count,
