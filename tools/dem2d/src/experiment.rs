@@ -369,6 +369,33 @@ pub struct Loading {
     pub steps: u64,
 }
 
+impl Loading {
+    /// The stress difference of a record over the reference pressure,
+    /// `(s22 - s11) / p0` compression positive (`s11 - s22` in the
+    /// tension-positive stress).
+    pub fn deviator(&self, r: &IncrementRecord) -> Real {
+        (r.stress[(0, 0)] - r.stress[(1, 1)]) / self.run.p0
+    }
+
+    /// The tangent `d((s22 - s11)/p0)/d(strain)` of the series around
+    /// vertical strain `e`, over five increments either side.
+    pub fn tangent(&self, e: Real) -> Option<Real> {
+        let s = &self.series;
+        let k = s.iter().position(|r| r.strain_vertical >= e)?;
+        let (ra, rb) = (&s[k.saturating_sub(5)], &s[(k + 5).min(s.len() - 1)]);
+        (rb.strain_vertical > ra.strain_vertical).then(|| {
+            (self.deviator(rb) - self.deviator(ra)) / (rb.strain_vertical - ra.strain_vertical)
+        })
+    }
+
+    /// The initial tangent, over the first four increments.
+    pub fn initial_tangent(&self) -> Option<Real> {
+        let s = &self.series;
+        let n0 = 4.min(s.len().checked_sub(1)?);
+        (n0 > 0).then(|| (self.deviator(&s[n0]) - self.deviator(&s[0])) / s[n0].strain_vertical)
+    }
+}
+
 /// What the caller controls of the loading: snapshot output, checkpoints
 /// and an early stop.
 pub struct Control<'c> {

@@ -636,8 +636,7 @@ fn summary(sf: &SceneFile, o: &Loading, wall: f64) -> String {
         sf.contact.mu, h.void_ratio, o.run.p0, h.coordination, h.converged
     );
     if let Some(last) = o.series.last() {
-        let dev =
-            |r: &dem2d::protocol::IncrementRecord| (r.stress[(0, 0)] - r.stress[(1, 1)]) / o.run.p0;
+        let dev = |r: &dem2d::protocol::IncrementRecord| o.deviator(r);
         let peak = o.series.iter().map(dev).fold(f64::MIN, f64::max);
         let band = o.series.iter().map(|r| r.lateral_error).fold(0.0, f64::max);
         let _ = writeln!(
@@ -652,11 +651,11 @@ fn summary(sf: &SceneFile, o: &Loading, wall: f64) -> String {
         );
         // Tangent stiffness d((s22 - s11)/p0)/d(strain) around the papers'
         // two states, against the initial one: elastic means a ratio near 1.
-        if let Some(t0) = reproduce::initial_tangent(o) {
+        if let Some(t0) = o.initial_tangent() {
             let mut line =
                 format!("tangent stiffness (s22 - s11)/p0 per unit strain: initial {t0:.4e}");
             for e in [2e-4, 5e-3] {
-                if let Some(t) = reproduce::tangent(o, e) {
+                if let Some(t) = o.tangent(e) {
                     line += &format!(
                         ", at {:.2} %: {:.4e} ({:.3} of initial)",
                         100.0 * e,

@@ -93,26 +93,6 @@ fn table(rows: &[Row]) -> String {
     s
 }
 
-/// The tangent `d((s22 - s11)/p0)/d(strain)` of a biaxial series around
-/// vertical strain `e`, over five increments either side.
-pub fn tangent(o: &Loading, e: Real) -> Option<Real> {
-    let dev =
-        |r: &dem2d::protocol::IncrementRecord| (r.stress[(0, 0)] - r.stress[(1, 1)]) / o.run.p0;
-    let k = o.series.iter().position(|r| r.strain_vertical >= e)?;
-    let (a, b) = (k.saturating_sub(5), (k + 5).min(o.series.len() - 1));
-    let (ra, rb) = (&o.series[a], &o.series[b]);
-    (rb.strain_vertical > ra.strain_vertical)
-        .then(|| (dev(rb) - dev(ra)) / (rb.strain_vertical - ra.strain_vertical))
-}
-
-/// The initial tangent, over the first four increments.
-pub fn initial_tangent(o: &Loading) -> Option<Real> {
-    let dev =
-        |r: &dem2d::protocol::IncrementRecord| (r.stress[(0, 0)] - r.stress[(1, 1)]) / o.run.p0;
-    let n0 = 4.min(o.series.len().checked_sub(1)?);
-    (n0 > 0).then(|| (dev(&o.series[n0]) - dev(&o.series[0])) / o.series[n0].strain_vertical)
-}
-
 fn structure(a: &Analysis, name: &str) -> Real {
     a.structures
         .iter()
@@ -140,12 +120,23 @@ struct Bands {
     spacing: Option<(Real, Real)>,
 }
 
-fn bands(a: &Analysis, value: &dyn Fn(usize) -> Real, d50: Real) -> Bands {
+/// The area-weighted correlation of a cell field, distances in D50.
+fn cell_correlation(
+    a: &Analysis,
+    value: &dyn Fn(usize) -> Real,
+    d50: Real,
+    r_max: Real,
+    n_theta: usize,
+) -> Correlation {
     let pts: Vec<Vec2> = a.cells.iter().map(|c| c.centroid / d50).collect();
     let v: Vec<Real> = (0..a.cells.len()).map(value).collect();
     let w: Vec<Real> = a.cells.iter().map(|c| c.area).collect();
     let h = a.start.periodic.then(|| a.start.h / d50);
-    let c = Correlation::of(&pts, &v, &w, h, 0.5, 16.0, 36);
+    Correlation::of(&pts, &v, &w, h, 0.5, r_max, n_theta)
+}
+
+fn bands(a: &Analysis, value: &dyn Fn(usize) -> Real, d50: Real) -> Bands {
+    let c = cell_correlation(a, value, d50, 16.0, 36);
     let trend = c.trend(2.0, 8.0);
     let across = c.along(trend + core::f64::consts::FRAC_PI_2, 0.1);
     let thickness = first_zero(&across);
@@ -160,11 +151,7 @@ fn bands(a: &Analysis, value: &dyn Fn(usize) -> Real, d50: Real) -> Bands {
 /// The isotropic correlation length (first zero of the radial
 /// correlation, D50) of a cell field.
 fn width(a: &Analysis, value: &dyn Fn(usize) -> Real, d50: Real) -> Option<Real> {
-    let pts: Vec<Vec2> = a.cells.iter().map(|c| c.centroid / d50).collect();
-    let v: Vec<Real> = (0..a.cells.len()).map(value).collect();
-    let w: Vec<Real> = a.cells.iter().map(|c| c.area).collect();
-    let h = a.start.periodic.then(|| a.start.h / d50);
-    first_zero(&Correlation::of(&pts, &v, &w, h, 0.5, 20.0, 18).radial())
+    first_zero(&cell_correlation(a, value, d50, 20.0, 18).radial())
 }
 
 fn fmt_opt(v: Option<Real>) -> String {
@@ -275,7 +262,7 @@ fn slip_rows(o: &Loading, snaps: &[Analysis], sf: &SceneFile) -> Vec<Row> {
         Verdict::NotMeasurable,
         "the paper gives no number".into(),
     ));
-    if let (Some(t0), Some(t)) = (initial_tangent(o), tangent(o, 2e-4)) {
+    if let (Some(t0), Some(t)) = (o.initial_tangent(), o.tangent(2e-4)) {
         rows.push(row(
             "the response at 0.02 % is primarily elastic",
             "primarily elastic",
@@ -424,7 +411,7 @@ fn rotation_rows(o: &Loading, snaps: &[Analysis], sf: &SceneFile) -> Vec<Row> {
             "oblique: 15-75 deg from a principal axis".into(),
         ));
     }
-    if let (Some(t0), Some(t)) = (initial_tangent(o), tangent(o, 5e-3)) {
+    if let (Some(t0), Some(t)) = (o.initial_tangent(), o.tangent(5e-3)) {
         rows.push(row(
             "the response at 0.5 % is largely plastic",
             "largely plastic",
@@ -445,7 +432,7 @@ fn rotation_rows(o: &Loading, snaps: &[Analysis], sf: &SceneFile) -> Vec<Row> {
 fn li_rows(runs: &[(f64, WalledOutcome, f64)], quick: bool) -> Vec<Row> {
     let mut rows = Vec::new();
     let by = |mu: f64| runs.iter().find(|r| r.0 == mu).map(|r| &r.1);
-    let angle = |eta: f64| (0.5 * eta).clamp(-1.0, 1.0).asin().to_degrees();
+    let angle = crate::sweep::angle;
     let m = |o: &WalledOutcome| crate::sweep::measures(o);
     let note = if quick {
         "; a quick specimen of about 360 disks to 5 %".to_string()

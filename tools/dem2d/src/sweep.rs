@@ -233,7 +233,8 @@ pub fn measures(o: &WalledOutcome) -> Measures {
     }
 }
 
-fn angle(eta: f64) -> f64 {
+/// The friction angle (degrees) of a stress ratio, `asin(eta / 2)`.
+pub fn angle(eta: f64) -> f64 {
     (0.5 * eta).clamp(-1.0, 1.0).asin().to_degrees()
 }
 

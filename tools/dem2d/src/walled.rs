@@ -567,13 +567,16 @@ pub fn shear(
         l.series[1..].iter().filter(|r| !r.converged).count()
     ));
     let after = Network::capture(&l.scene, &l.run.specimen);
-    let cells_after = cell_statistics(&l.scene, &l.run.specimen)?;
-    if w > 0.0 {
+    // With windows, the final state's analysis gives its statistics too.
+    let cells_after = if w > 0.0 {
         let end = Frame::capture(&l.scene, last.eps_q, area(&l))?;
         let (s, d) = crate::walled_cells::analyse(&end, None, true)?;
         track.samples.push(s);
         track.last = d;
-    }
+        s.stats
+    } else {
+        cell_statistics(&l.scene, &l.run.specimen)?
+    };
     let m = l.meta;
     Ok(Some(WalledOutcome {
         deposited: m.deposited,

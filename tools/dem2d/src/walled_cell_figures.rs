@@ -5,6 +5,7 @@
 use crate::study::plot::{figure, Axis, Panel, Series, COLORS};
 use crate::walled::WalledOutcome;
 use crate::walled_cells::{weighted_density, CellDetail, CellSample};
+use crate::walled_charts::{frame, svg_open};
 use dem2d::geom::{Real, Vec2};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -593,22 +594,6 @@ fn strain_density(d: &CellDetail, label: &str, window: Real, path: &Path) -> Res
     )
 }
 
-/// An SVG map: the polygon's frame into a `w`-wide box at `(ox, oy)`;
-/// returns the point map and the box height.
-fn frame(polygon: &[Vec2], w: f64) -> (impl Fn(Vec2) -> (f64, f64), f64) {
-    let (mut lo, mut hi) = (polygon[0], polygon[0]);
-    for p in polygon {
-        lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
-        hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
-    }
-    let scale = w / (hi.x - lo.x);
-    let h = (hi.y - lo.y) * scale;
-    (
-        move |v: Vec2| ((v.x - lo.x) * scale, (hi.y - v.y) * scale),
-        h,
-    )
-}
-
 fn points(p: &[Vec2], map: &dyn Fn(Vec2) -> (f64, f64)) -> String {
     p.iter()
         .map(|v| {
@@ -617,12 +602,6 @@ fn points(p: &[Vec2], map: &dyn Fn(Vec2) -> (f64, f64)) -> String {
         })
         .collect::<Vec<_>>()
         .join(" ")
-}
-
-fn svg_open(w: f64, h: f64) -> String {
-    format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    )
 }
 
 /// `v` in [-1, 1] as blue (negative) through white to red (positive).
@@ -652,7 +631,7 @@ fn scale_of(v: &[Real], floor: Real) -> Real {
 
 /// Fig. 6: the cells before shearing, shaded by area.
 fn area_map(d: &CellDetail, label: &str, path: &Path) -> Result<(), String> {
-    let (map, h) = frame(&d.polygon, 860.0);
+    let (map, h, _) = frame(&d.polygon, 860.0);
     let top = scale_of(&d.area, Real::MIN_POSITIVE);
     let mut s = svg_open(900.0, h + 70.0);
     let _ = writeln!(
@@ -681,7 +660,7 @@ fn area_map(d: &CellDetail, label: &str, path: &Path) -> Result<(), String> {
 /// percentile of each component's magnitude.
 fn strain_maps(d: &CellDetail, label: &str, window: Real, path: &Path) -> Result<(), String> {
     let w = 560.0;
-    let (map, h) = frame(&d.polygon, w);
+    let (map, h, _) = frame(&d.polygon, w);
     let mut s = svg_open(2.0 * w + 60.0, 2.0 * (h + 40.0) + 50.0);
     let _ = writeln!(
         s,
@@ -725,7 +704,7 @@ fn strain_maps(d: &CellDetail, label: &str, window: Real, path: &Path) -> Result
 /// The roller-bearing map: the disks, and the load-bearing contacts whose
 /// disks turned fast in opposite senses over the map window.
 fn roller_bearings(d: &CellDetail, label: &str, window: Real, path: &Path) -> Result<(), String> {
-    let (map, h) = frame(&d.polygon, 860.0);
+    let (map, h, scale) = frame(&d.polygon, 860.0);
     let mut s = svg_open(900.0, h + 70.0);
     let _ = writeln!(
         s,
@@ -734,7 +713,6 @@ fn roller_bearings(d: &CellDetail, label: &str, window: Real, path: &Path) -> Re
         100.0 * (d.eps_q + window),
         d.counter_rotating.len()
     );
-    let scale = map(Vec2::new(1.0, 0.0)).0 - map(Vec2::zeros()).0;
     for (x, r) in &d.disks {
         let (cx, cy) = map(*x);
         let _ = writeln!(

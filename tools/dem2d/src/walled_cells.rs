@@ -379,12 +379,16 @@ pub fn analyse(
         .filter(|&v| g.node_kept[v] != 0 && c.node(v) == NodeKind::Particle)
         .map(|v| core::f64::consts::PI * spec.radii[v] * spec.radii[v])
         .sum();
-    let strain: Vec<Mat2> = cells.gradient.iter().map(|l| -l).collect();
+    // The kinematics exist only with a window's end.
+    let strain: Vec<Mat2> = match end {
+        Some(_) => cells.gradient.iter().map(|l| -l).collect(),
+        None => Vec::new(),
+    };
     let walls = match end {
         Some(e) => -polygon_gradient(&start.data.vertices, &e.data.vertices),
         None => Mat2::zeros(),
     };
-    let (cm, counter_pairs) = contact_motion(start, c.force_threshold, &u, &w);
+    let kinematics = end.map(|_| contact_motion(start, c.force_threshold, &u, &w));
     let sample = CellSample {
         eps_q: start.eps_q,
         eps_q_end: end.map(|e| e.eps_q).unwrap_or(start.eps_q),
@@ -395,7 +399,7 @@ pub fn analyse(
         voids,
         sff_error: start.sff_error,
         strain: end.map(|_| split(cells.area, &strain, walls)),
-        contact_motion: end.map(|_| cm),
+        contact_motion: kinematics.as_ref().map(|k| k.0),
     };
     if !detail {
         return Ok((sample, None));
@@ -414,12 +418,8 @@ pub fn analyse(
             .zip(spec.radii)
             .map(|(x, r)| (*x, *r))
             .collect(),
-        counter_rotating: if end.is_some() {
-            counter_pairs
-        } else {
-            Vec::new()
-        },
-        strain: if end.is_some() { strain } else { Vec::new() },
+        counter_rotating: kinematics.map(|k| k.1).unwrap_or_default(),
+        strain,
         ..CellDetail::default()
     };
     for f in 0..g.cells() {

@@ -117,20 +117,12 @@ pub fn response(runs: &[(String, &WalledOutcome)], path: &Path) -> Result<(), St
 /// its width proportional to the normal force (the largest force 6 px
 /// wide); disks in light outline, the polygon in black.
 pub fn force_chains(n: &Network, title: &str, path: &Path) -> Result<(), String> {
-    let (mut lo, mut hi) = (n.polygon[0], n.polygon[0]);
-    for p in &n.polygon {
-        lo = dem2d::geom::Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
-        hi = dem2d::geom::Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
-    }
     let px = 900.0;
-    let scale = px / (hi.x - lo.x);
-    let py = (hi.y - lo.y) * scale;
+    let (to_box, py, scale) = frame(&n.polygon, px);
     let pad = 20.0;
     let map = |v: dem2d::geom::Vec2| {
-        (
-            pad + (v.x - lo.x) * scale,
-            pad + 30.0 + (hi.y - v.y) * scale,
-        )
+        let (x, y) = to_box(v);
+        (pad + x, pad + 30.0 + y)
     };
     let fmax = n
         .contacts
@@ -139,14 +131,7 @@ pub fn force_chains(n: &Network, title: &str, path: &Path) -> Result<(), String>
         .chain(n.wall_contacts.iter().map(|c| c.2))
         .fold(0.0, f64::max)
         .max(f64::MIN_POSITIVE);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0}\" height=\"{:.0}\">",
-        px + 2.0 * pad,
-        py + 2.0 * pad + 30.0
-    );
-    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    let mut s = svg_open(px + 2.0 * pad, py + 2.0 * pad + 30.0);
     let _ = writeln!(
         s,
         "<text x=\"{pad}\" y=\"24\" font-family=\"sans-serif\" font-size=\"18\">{title} (line width proportional to the normal force; largest {fmax:.3e} N)</text>"
@@ -189,6 +174,34 @@ pub fn force_chains(n: &Network, title: &str, path: &Path) -> Result<(), String>
     );
     s += "</svg>\n";
     crate::output::write_atomic(path, &s)
+}
+
+/// A map of a polygon's bounding box into a box `w` wide, y up: the point
+/// map (origin at the box's upper left), the box's height and the scale
+/// (pixels per unit length).
+pub(crate) fn frame(
+    polygon: &[dem2d::geom::Vec2],
+    w: f64,
+) -> (impl Fn(dem2d::geom::Vec2) -> (f64, f64), f64, f64) {
+    let (mut lo, mut hi) = (polygon[0], polygon[0]);
+    for p in polygon {
+        lo = dem2d::geom::Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = dem2d::geom::Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
+    let scale = w / (hi.x - lo.x);
+    let h = (hi.y - lo.y) * scale;
+    (
+        move |v: dem2d::geom::Vec2| ((v.x - lo.x) * scale, (hi.y - v.y) * scale),
+        h,
+        scale,
+    )
+}
+
+/// The opening of an SVG file `w` x `h` with a white background.
+pub(crate) fn svg_open(w: f64, h: f64) -> String {
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    )
 }
 
 /// Li et al. Fig. 1: the void ratio before shearing against the friction
