@@ -3,6 +3,8 @@
 //! with gcc / g++ at full warnings as errors, run, and checked.
 //! `DEM2D_SANITIZE=1` adds `-fsanitize=address,undefined` (used by CI).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -651,41 +653,10 @@ fn scene_fabric_in_c_matches_rust_bit_for_bit() {
             .map(str::to_string)
             .collect()
     };
-    use dem2d::cell::Cell;
-    use dem2d::contact::LinearCoulomb;
-    use dem2d::geom::{Mat2, Vec2};
-    use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
-    const SIDE: usize = 6;
-    let mut p = StepParams::new(ContactModel::LinearCoulomb(LinearCoulomb {
-        kn: 1.0e6,
-        kt: 1.0e6,
-        mu: 0.5,
-        damping_ratio: 0.0,
-    }));
-    p.skin = 0.1;
-    let cell = Cell {
-        h: Mat2::new(SIDE as f64, 0.0, 0.0, SIDE as f64),
-        origin: Vec2::zeros(),
-        l: Mat2::zeros(),
-        periodic: true,
-    };
-    let mut sc = Scene::new(Capacities::for_particles(SIDE * SIDE), p, cell).unwrap();
-    for i in 0..SIDE {
-        for j in 0..SIDE {
-            // The C program's sin and cos are the C library's; libm's agree
-            // on these arguments (the positions are compared through the
-            // stress bits, which would differ otherwise).
-            let k = (i * SIDE + j) as f64;
-            let x = i as f64 + 0.5 + 0.02 * libm::sin(1.7 * k);
-            let y = j as f64 + 0.5 + 0.015 * libm::cos(2.3 * k);
-            sc.add_disk(&Disk::at_rest(
-                Vec2::new(x, y),
-                0.52 + 0.01 * libm::sin(k),
-                1.0,
-            ))
-            .unwrap();
-        }
-    }
+    // The C program's sin and cos are the C library's; libm's agree on
+    // these arguments (the positions are compared through the stress bits,
+    // which would differ otherwise).
+    let mut sc = common::perturbed_lattice(6);
     sc.compute_forces().unwrap();
     let s = sc.stress(false);
     let c: Vec<u64> = words("stress")

@@ -2,32 +2,16 @@
 //! before its first step, without moving anything, bit for bit the Rust
 //! scene's; and a step after it is the step without it.
 
-use dem2d::cell::Cell;
-use dem2d::contact::LinearCoulomb;
+mod common;
+
 use dem2d::ffi::*;
-use dem2d::geom::{Mat2, Vec2};
-use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
 use dem2d::Status;
 
 const N: usize = 6;
 
-/// A square lattice of overlapping disks, slightly perturbed so that the
-/// stress is not isotropic: `(x, y, r)`.
+/// The perturbed lattice of `common::perturbed_lattice`.
 fn disks() -> Vec<(f64, f64, f64)> {
-    let mut v = Vec::new();
-    for i in 0..N {
-        for j in 0..N {
-            let k = (i * N + j) as f64;
-            let dx = 0.02 * libm::sin(1.7 * k);
-            let dy = 0.015 * libm::cos(2.3 * k);
-            v.push((
-                i as f64 + 0.5 + dx,
-                j as f64 + 0.5 + dy,
-                0.52 + 0.01 * libm::sin(k),
-            ));
-        }
-    }
-    v
+    common::perturbed_lattice_disks(N)
 }
 
 fn c_scene() -> *mut dem2d_scene {
@@ -109,24 +93,7 @@ fn forces_before_the_first_step_match_rust_bit_for_bit() {
     assert!(velocities(sc).iter().all(|v| *v == 0.0));
 
     // The same scene through Rust.
-    let mut p = StepParams::new(ContactModel::LinearCoulomb(LinearCoulomb {
-        kn: 1.0e6,
-        kt: 1.0e6,
-        mu: 0.5,
-        damping_ratio: 0.0,
-    }));
-    p.skin = 0.1;
-    let cell = Cell {
-        h: Mat2::new(N as f64, 0.0, 0.0, N as f64),
-        origin: Vec2::zeros(),
-        l: Mat2::zeros(),
-        periodic: true,
-    };
-    let mut rust = Scene::new(Capacities::for_particles(N * N), p, cell).unwrap();
-    for (x, y, r) in disks() {
-        rust.add_disk(&Disk::at_rest(Vec2::new(x, y), r, 1.0))
-            .unwrap();
-    }
+    let mut rust = common::perturbed_lattice(N);
     let rs = rust.compute_forces().unwrap();
     assert_eq!(rs.contacts, st.contacts);
     assert_eq!(

@@ -9,12 +9,11 @@
 //! `/usr/bin/python3`, or `$DEM2D_PYTHON`); without one it is skipped with
 //! a note, unless `DEM2D_REQUIRE_PYTHON` is set (CI sets it).
 
-use dem2d::cell::Cell;
-use dem2d::contact::LinearCoulomb;
+mod common;
+
 use dem2d::fabric::{contact_fabric, Contacts};
 use dem2d::geom::{Mat2, Vec2};
 use dem2d::graph::{Assembly, Domain};
-use dem2d::scene::{Capacities, ContactModel, Disk, Scene, StepParams};
 use dem2d::voidcell::{self, slip_filter, Motion, Options, SlipSense};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -147,34 +146,7 @@ fn hex_patch(out: &mut String) {
 /// evaluated: positions, velocities and spins by id, the stress and the
 /// cell (the same scene in python/tests/test_dem2d.py).
 fn scene(out: &mut String) {
-    const N: usize = 6;
-    let mut p = StepParams::new(ContactModel::LinearCoulomb(LinearCoulomb {
-        kn: 1.0e6,
-        kt: 1.0e6,
-        mu: 0.5,
-        damping_ratio: 0.0,
-    }));
-    p.skin = 0.1;
-    let cell = Cell {
-        h: Mat2::new(N as f64, 0.0, 0.0, N as f64),
-        origin: Vec2::zeros(),
-        l: Mat2::zeros(),
-        periodic: true,
-    };
-    let mut sc = Scene::new(Capacities::for_particles(N * N), p, cell).unwrap();
-    for i in 0..N {
-        for j in 0..N {
-            let k = (i * N + j) as f64;
-            let x = i as f64 + 0.5 + 0.02 * libm::sin(1.7 * k);
-            let y = j as f64 + 0.5 + 0.015 * libm::cos(2.3 * k);
-            sc.add_disk(&Disk::at_rest(
-                Vec2::new(x, y),
-                0.52 + 0.01 * libm::sin(k),
-                1.0,
-            ))
-            .unwrap();
-        }
-    }
+    let mut sc = common::perturbed_lattice(6);
     sc.compute_forces().unwrap();
     line(out, "scene_stress0", m4(&sc.stress(false)));
     sc.set_velocity_gradient(Mat2::new(0.0, 0.05, 0.0, 0.0))

@@ -214,3 +214,41 @@ pub fn clipped_restitution(zeta: Real) -> Real {
     let wt = phase / s; // w t_f
     ((-zeta * wt).exp() * (phase.cos() - zeta / s * phase.sin())).abs()
 }
+
+/// The disks `(x, y, r)` of a `side` x `side` square lattice of
+/// overlapping disks, perturbed so that the stress is not isotropic: the
+/// scene of `examples-c/scene_fabric.c` and of the Python package's tests.
+pub fn perturbed_lattice_disks(side: usize) -> Vec<(Real, Real, Real)> {
+    let mut v = Vec::with_capacity(side * side);
+    for i in 0..side {
+        for j in 0..side {
+            let k = (i * side + j) as Real;
+            v.push((
+                i as Real + 0.5 + 0.02 * libm::sin(1.7 * k),
+                j as Real + 0.5 + 0.015 * libm::cos(2.3 * k),
+                0.52 + 0.01 * libm::sin(k),
+            ));
+        }
+    }
+    v
+}
+
+/// That lattice in a periodic `side` x `side` cell, kn = kt = 1e6,
+/// mu = 0.5, no damping, skin 0.1, density 1; no forces evaluated yet.
+pub fn perturbed_lattice(side: usize) -> Scene<'static> {
+    let mut p = StepParams::new(coulomb(1.0e6, 1.0e6, 0.5, 0.0));
+    p.skin = 0.1;
+    let s = side as Real;
+    let cell = Cell {
+        h: Mat2::new(s, 0.0, 0.0, s),
+        origin: Vec2::zeros(),
+        l: Mat2::zeros(),
+        periodic: true,
+    };
+    let mut sc = Scene::new(Capacities::for_particles(side * side), p, cell).unwrap();
+    for (x, y, r) in perturbed_lattice_disks(side) {
+        sc.add_disk(&Disk::at_rest(Vec2::new(x, y), r, 1.0))
+            .unwrap();
+    }
+    sc
+}
