@@ -3,6 +3,9 @@
 //! step bit for bit when fed the scene's own state and pair list; and bad
 //! input is refused with nothing written.
 
+mod common;
+
+use common::{cs, ms};
 use dem2d::cell::Cell;
 use dem2d::contact::LinearCoulomb;
 use dem2d::ffi::*;
@@ -12,28 +15,6 @@ use dem2d::Status;
 
 fn flat(v: &[Vec2]) -> Vec<f64> {
     v.iter().flat_map(|p| [p.x, p.y]).collect()
-}
-
-fn cs(v: &[f64]) -> dem2d_slice_f64 {
-    dem2d_slice_f64 {
-        data: if v.is_empty() {
-            core::ptr::null()
-        } else {
-            v.as_ptr()
-        },
-        len: v.len(),
-    }
-}
-
-fn ms(v: &mut [f64]) -> dem2d_slice_mut_f64 {
-    dem2d_slice_mut_f64 {
-        data: if v.is_empty() {
-            core::ptr::null_mut()
-        } else {
-            v.as_mut_ptr()
-        },
-        len: v.len(),
-    }
 }
 
 const KN: f64 = 1.0e4;

@@ -3,6 +3,9 @@
 //! are not finite, refused steps. Every call must return a status (never
 //! abort), write nothing on an error and leave the state as it was.
 
+mod common;
+
+use common::{cs, ms};
 use dem2d::cell::Cell;
 use dem2d::ffi::*;
 use dem2d::geom::{Mat2, Vec2};
@@ -114,28 +117,6 @@ fn version_writes_nothing_on_a_null_pointer() {
         assert_eq!(dem2d_version(&mut a, &mut b, &mut c), Status::Ok);
     }
     assert_eq!((a, b, c), dem2d::VERSION);
-}
-
-fn cs(v: &[f64]) -> dem2d_slice_f64 {
-    dem2d_slice_f64 {
-        data: if v.is_empty() {
-            core::ptr::null()
-        } else {
-            v.as_ptr()
-        },
-        len: v.len(),
-    }
-}
-
-fn ms(v: &mut [f64]) -> dem2d_slice_mut_f64 {
-    dem2d_slice_mut_f64 {
-        data: if v.is_empty() {
-            core::ptr::null_mut()
-        } else {
-            v.as_mut_ptr()
-        },
-        len: v.len(),
-    }
 }
 
 fn cu(v: &[u32]) -> dem2d_slice_u32 {

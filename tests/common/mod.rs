@@ -252,3 +252,27 @@ pub fn perturbed_lattice(side: usize) -> Scene<'static> {
     }
     sc
 }
+
+/// A C slice over `v` (`{NULL, 0}` when empty).
+pub fn cs(v: &[f64]) -> dem2d::ffi::dem2d_slice_f64 {
+    dem2d::ffi::dem2d_slice_f64 {
+        data: if v.is_empty() {
+            core::ptr::null()
+        } else {
+            v.as_ptr()
+        },
+        len: v.len(),
+    }
+}
+
+/// A mutable C slice over `v` (`{NULL, 0}` when empty).
+pub fn ms(v: &mut [f64]) -> dem2d::ffi::dem2d_slice_mut_f64 {
+    dem2d::ffi::dem2d_slice_mut_f64 {
+        data: if v.is_empty() {
+            core::ptr::null_mut()
+        } else {
+            v.as_mut_ptr()
+        },
+        len: v.len(),
+    }
+}
